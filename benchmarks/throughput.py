@@ -17,8 +17,8 @@ import time
 
 import numba
 
-from detsph.config import problem_from_dict
-from detsph.run import Simulation
+from detsph import Simulation
+from detsph.deck import problem_from_dict
 
 
 def deck(side: int) -> dict:

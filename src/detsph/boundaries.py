@@ -19,9 +19,9 @@ neighbour-list rebuilds; ``refresh`` copies the sources' current state into the 
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
 
-from .config import Boundaries, Domain
+from .jit import njit, prange
+from .problem import Boundaries, Domain
 
 
 class GhostMap:
@@ -76,7 +76,7 @@ class GhostMap:
         return src_g, sign_g, off_g
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True)
 def refresh(n, src, sign, off, x, v, scalars):
     """Fill ghosts n..n+G-1 from their sources: positions, velocities and each scalar row."""
     g = src.shape[0]

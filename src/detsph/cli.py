@@ -17,21 +17,25 @@ import json
 import sys
 from pathlib import Path
 
+import numba
+
+from . import materials
+from .deck import load_deck
 from .errors import DeckError, InstabilityError
-from .run import RunInterrupted
+from .io import read_run
+from .plots import field_map
+from .solver.simulation import RunInterrupted, Simulation
+from .workflows.calibrate import calibrate_mk, format_result
+from .workflows.registry import STUDIES
+from .workflows.verify import run_verify
 
 
 def _threads(n: int | None) -> None:
     if n:
-        import numba
-
         numba.set_num_threads(min(n, numba.config.NUMBA_NUM_THREADS))
 
 
 def cmd_run(a) -> int:
-    from .config import load_deck
-    from .run import Simulation
-
     prob = load_deck(a.deck, a.set)
     sim = Simulation(prob)
     print(f"detsph: {prob.title}: {sim.particles.n} particles, t_end = {prob.time.end} us, "
@@ -45,8 +49,6 @@ def cmd_run(a) -> int:
 
 
 def cmd_study(a) -> int:
-    from .study import STUDIES
-
     if a.problem not in STUDIES:
         raise DeckError(f"no study for '{a.problem}'; available: {', '.join(STUDIES)}")
     rows = STUDIES[a.problem](Path(a.out), a.set, progress=not a.quiet)
@@ -66,8 +68,6 @@ def cmd_study(a) -> int:
 
 
 def cmd_verify(a) -> int:
-    from .verification import run_verify
-
     level = "full" if a.full else "quick"
     checks = run_verify(Path(a.out), level, progress=print)
     failed = [c for c in checks if not c["pass"]]
@@ -77,8 +77,6 @@ def cmd_verify(a) -> int:
 
 
 def cmd_calibrate(a) -> int:
-    from .calibrate import calibrate_mk, format_result
-
     res = calibrate_mk(Path(a.out), a.explosive, Path(a.target) if a.target else None,
                        n=a.n, iterations=a.iterations, progress=not a.quiet)
     print(format_result(res))
@@ -87,8 +85,6 @@ def cmd_calibrate(a) -> int:
 
 
 def cmd_info(a) -> int:
-    from .io import read_run
-
     run = read_run(a.dir)
     m = run.manifest
     print(f"run {run.path}: {m.get('title', m.get('problem', '?'))} "
@@ -111,9 +107,6 @@ def cmd_info(a) -> int:
 
 
 def cmd_plot(a) -> int:
-    from .io import read_run
-    from .plots import field_map
-
     run = read_run(a.dir)
     if len(run) == 0:
         raise DeckError(f"{a.dir}: the run has no snapshot yet")
@@ -125,8 +118,6 @@ def cmd_plot(a) -> int:
 
 
 def cmd_materials(a) -> int:
-    from . import materials
-
     for name in materials.names():
         m = materials.get(name)
         print(f"{name:20s} rho0 {m.rho0:g} g/cm3, {m.eos} EOS"

@@ -1,5 +1,4 @@
-"""Regions -> particles on a square lattice (SPEC section 7: the problems' layouts; DESIGN.md
-``geometry.py``).
+"""Regions -> particles on a square lattice (docs/method.md §7: the problems' layouts).
 
 Every region is filled with the points of a square lattice of spacing dx, cell-centred and
 aligned to the domain origin: x0 + (i + 1/2) dx, y0 + (j + 1/2) dx.  A lattice point belongs to a
@@ -26,17 +25,15 @@ unit depth) with the region's density (default: the material's rho0); h0 = h_fac
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .errors import DeckError
 from .particles import Particles
+from .problem import SHAPES, Problem, Region
 
-if TYPE_CHECKING:  # config imports this module for its load-time checks
-    from .config import Problem, Region
-
-SHAPES = ("rectangle", "polygon", "disc", "annulus")
+__all__ = ["SHAPES", "build_particles", "contains", "first_overlap", "lattice",
+           "polygon_area", "polygon_defect", "region_lattice", "sector_bbox", "shape_area"]
 
 
 # ----------------------------------------------------------------------------- shape facts
@@ -199,9 +196,9 @@ def first_overlap(regions, domain_x0: float, domain_y0: float, dx: float):
 
 
 # ----------------------------------------------------------------------------- particles
-def build_particles(problem: Problem) -> tuple[Particles, list[str]]:
-    """Fill every region; returns the particles and the material names (index = material id)."""
-    names = list(problem.materials)
+def build_particles(problem: Problem) -> Particles:
+    """Fill every region with particles (material id = index in ``problem.material_names``)."""
+    names = problem.material_names
     parts = []
     for reg in problem.regions:
         pts, dx = region_lattice(reg, problem.domain.x[0], problem.domain.y[0],
@@ -229,4 +226,4 @@ def build_particles(problem: Problem) -> tuple[Particles, list[str]]:
         aux=np.column_stack([np.ones(n), cat["e"].copy()]), p_front=np.zeros(n),
         t_shock=np.full(n, np.inf),
     )
-    return p, names
+    return p

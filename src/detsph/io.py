@@ -14,8 +14,8 @@ Each snapshot file carries the root attributes ``t`` (float, us), ``step`` (int)
 first: ``x`` and ``v`` are ``(N, 2)``, ``rho``, ``p``, ``e``, ``W``, ``mass`` and ``h``
 are ``(N,)`` float64, ``material`` is int32 and ``id`` is int64.  Any extra 1-D or
 ``(N, 2)`` arrays handed to :meth:`SnapshotWriter.write` are stored beside them; a
-simulation adds ``c`` (sound speed), ``t_light`` (programmed-burn lighting time, SPEC
-section 3; +inf for inert particles and explosive no detonation path reaches), ``p_front``
+simulation adds ``c`` (sound speed), ``t_light`` (programmed-burn lighting time,
+docs/method.md §3; +inf for inert particles and explosive no detonation path reaches), ``p_front``
 and ``t_shock`` (the MK-R front memory).
 
 Because ParaView needs 3-component vectors, every ``(N, 2)`` attribute field is also
@@ -36,13 +36,15 @@ import math
 import os
 import xml.etree.ElementTree as ET
 from collections.abc import Iterator, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
 from typing import Any
 
 import h5py
 import numpy as np
+
+from .particles import FIELD, REQUIRED_FIELDS
 
 __all__ = [
     "CORE_FIELDS",
@@ -68,21 +70,10 @@ MANIFEST_NAME = "manifest.json"
 SNAPSHOT_DIR = "snapshots"
 XDMF_NAME = "snapshots.xdmf"
 
-#: Fields every snapshot must contain, in file order.
-CORE_FIELDS: tuple[str, ...] = (
-    "x",
-    "v",
-    "rho",
-    "p",
-    "e",
-    "W",
-    "mass",
-    "h",
-    "material",
-    "id",
-)
-_VECTOR_CORE = frozenset({"x", "v"})
-_INT_CORE = {"material": np.int32, "id": np.int64}
+#: Fields every snapshot must contain, in file order (from ``detsph.particles.FIELDS``).
+CORE_FIELDS: tuple[str, ...] = REQUIRED_FIELDS
+_VECTOR_CORE = frozenset(k for k in CORE_FIELDS if FIELD[k].width == 2)
+_INT_CORE = {k: FIELD[k].dtype for k in CORE_FIELDS if np.dtype(FIELD[k].dtype).kind == "i"}
 
 #: HDF5 group holding zero-padded (N, 3) copies of vector fields for ParaView.
 _XDMF_GROUP = "xdmf"
@@ -455,57 +446,51 @@ class SnapshotWriter:
 # --------------------------------------------------------------------------- reading
 
 
-@dataclass
 class Snapshot:
-    """One snapshot read back from disk.
+    """One snapshot: its time, step, file and material names, and its fields by name.
 
-    The core fields are attributes; other datasets are in :attr:`extra` and are attributes
-    too (``snap.t_light``: the programmed-burn lighting time, +inf for inert particles).  Any
-    field can also be fetched by name with ``snap["rho"]``.
+    Every field is an attribute (``snap.rho``, ``snap.t_light``) and an item (``snap["rho"]``);
+    the names and meanings are those of ``detsph.particles.FIELDS`` (plus any extra arrays a
+    writer stored).  ``path`` is None for a state that never was a file (the 1D grid code's
+    profiles dressed as snapshots, ``detsph.reference.lagrange1d``).
     """
 
-    t: float
-    step: int
-    path: Path
-    material_names: list[str]
-    x: np.ndarray
-    v: np.ndarray
-    rho: np.ndarray
-    p: np.ndarray
-    e: np.ndarray
-    W: np.ndarray
-    mass: np.ndarray
-    h: np.ndarray
-    material: np.ndarray
-    id: np.ndarray
-    extra: dict[str, np.ndarray] = field(default_factory=dict)
+    def __init__(self, t: float, step: int, path: Path | None, material_names: list[str],
+                 fields: Mapping[str, np.ndarray]):
+        self.t, self.step, self.path = float(t), int(step), path
+        self.material_names = list(material_names)
+        self.fields = dict(fields)
 
     @property
     def n(self) -> int:
         """Number of particles."""
-        return int(self.x.shape[0])
+        return int(self.fields["x"].shape[0])
+
+    @property
+    def extra(self) -> dict[str, np.ndarray]:
+        """The fields beyond the required ones."""
+        return {k: v for k, v in self.fields.items() if k not in CORE_FIELDS}
 
     def keys(self) -> list[str]:
-        """Names of all fields: the core fields, then the extra ones."""
-        return [*CORE_FIELDS, *self.extra]
+        """Names of all fields: the required ones first."""
+        return [*(k for k in CORE_FIELDS if k in self.fields),
+                *(k for k in self.fields if k not in CORE_FIELDS)]
 
     def __contains__(self, name: object) -> bool:
         """Whether a field called ``name`` exists in this snapshot."""
-        return name in CORE_FIELDS or name in self.extra
+        return name in self.fields
 
     def __getattr__(self, name: str) -> np.ndarray:
-        """Extra fields as attributes too (``snap.t_light``, ``snap.c``, ...)."""
-        extra = self.__dict__.get("extra")
-        if extra is not None and name in extra:
-            return extra[name]
+        """Fields as attributes (``snap.x``, ``snap.t_light``, ...)."""
+        fields = self.__dict__.get("fields")
+        if fields is not None and name in fields:
+            return fields[name]
         raise AttributeError(f"{type(self).__name__!s} has no field {name!r}")
 
     def __getitem__(self, name: str) -> np.ndarray:
-        """Return the field called ``name`` (core or extra)."""
-        if name in CORE_FIELDS:
-            return getattr(self, name)
+        """Return the field called ``name``."""
         try:
-            return self.extra[name]
+            return self.fields[name]
         except KeyError:
             raise KeyError(
                 f"no field {name!r} in snapshot {self.path}; available: {', '.join(self.keys())}"
@@ -543,8 +528,7 @@ def read_snapshot(path: str | os.PathLike[str]) -> Snapshot:
     missing = [k for k in CORE_FIELDS if k not in data]
     if missing:
         raise KeyError(f"snapshot {path} lacks fields: {', '.join(missing)}")
-    core = {k: data.pop(k) for k in CORE_FIELDS}
-    return Snapshot(t=t, step=step, path=path, material_names=names, **core, extra=data)
+    return Snapshot(t=t, step=step, path=path, material_names=names, fields=data)
 
 
 class Run:

@@ -1,6 +1,6 @@
 """Smoothing kernels as pure scalar @njit functions.
 
-The paper's kernel (SPEC section 2) is the 2D cubic B-spline with support 2h,
+The paper's kernel (docs/method.md §2) is the 2D cubic B-spline with support 2h,
 R = r / h:
 
     W = 1/(0.7 pi h^2) { 1 - 1.5 R^2 + 0.75 R^3   (0 <= R <= 1)
@@ -16,16 +16,16 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from .jit import njit
 
 #: kernel support radius in units of h
 SUPPORT = 2.0
 _SIGMA2D = 1.0 / (0.7 * math.pi)
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def w_cubic(r: float, h: float) -> float:
-    """Cubic B-spline W(r, h) in 2D (paper, SPEC section 2)."""
+    """Cubic B-spline W(r, h) in 2D (paper, docs/method.md §2)."""
     q = r / h
     s = _SIGMA2D / (h * h)
     if q < 1.0:
@@ -36,7 +36,7 @@ def w_cubic(r: float, h: float) -> float:
     return 0.0
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def dw_cubic(r: float, h: float) -> float:
     """dW/dr of the 2D cubic B-spline (negative inside the support)."""
     q = r / h
@@ -49,7 +49,7 @@ def dw_cubic(r: float, h: float) -> float:
     return 0.0
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def dw_sym(r: float, hi: float, hj: float) -> float:
     """dW/dr of the symmetrised kernel (W(r,h_i) + W(r,h_j))/2; one evaluation if h_i == h_j."""
     if hi == hj:
@@ -57,7 +57,7 @@ def dw_sym(r: float, hi: float, hj: float) -> float:
     return 0.5 * (dw_cubic(r, hi) + dw_cubic(r, hj))
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def w_sym(r: float, hi: float, hj: float) -> float:
     """Symmetrised kernel value (W(r,h_i) + W(r,h_j))/2."""
     if hi == hj:

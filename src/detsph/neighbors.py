@@ -10,12 +10,12 @@ tests compare against.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
 
+from .jit import njit, prange
 from .kernels import SUPPORT
 
 
-@njit(cache=True)
+@njit
 def bin_particles(x, lo_x, lo_y, cell, ncx, ncy):
     """Counting sort of all particles into cells; returns (order, start) with cell k holding
     order[start[k]:start[k+1]]."""
@@ -36,7 +36,7 @@ def bin_particles(x, lo_x, lo_y, cell, ncx, ncy):
     return order, start
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True)
 def _scan(n, x, h, skin, order, start, lo_x, lo_y, cell, ncx, ncy, offsets, nbr, fill):
     """Count (fill=False) or write (fill=True) the neighbours of each real particle."""
     for i in prange(n):
@@ -82,7 +82,7 @@ def build(x: np.ndarray, h: np.ndarray, n: int, skin: float):
     return offsets, nbr
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True)
 def _drift(n, x, x0, h, h0):
     dmax = 0.0
     hmax = 0.0

@@ -1,56 +1,112 @@
-"""Structure-of-arrays particle store (float64, particle index first; x and v are (N, 2))."""
+"""Structure-of-arrays particle store and the one registry of particle fields, ``FIELDS``.
+
+Every per-particle array is described once, by a :class:`Field` (name, shape per particle,
+dtype, unit, meaning, and whether it goes into snapshots and checkpoints).  The registry feeds
+:class:`Particles` (storage, reordering, copies), the snapshot writer and the XDMF index
+(``detsph.io``: the fields with ``snapshot``, their on-disk dtype and whether they are
+required), the checkpoints (the fields with ``checkpoint``) and the readers
+(``detsph.io.Snapshot``).  Arrays are float64 unless told, particle index first; ``x`` and
+``v`` are (N, 2).
+"""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import numpy as np
 
 
-@dataclass
+@dataclass(frozen=True)
+class Field:
+    """One per-particle array.  ``width`` 1: shape (N,), 2: (N, 2); ``file_dtype`` is the
+    dtype in snapshot files; ``required`` fields must be in every snapshot."""
+
+    name: str
+    width: int
+    dtype: type
+    unit: str
+    description: str
+    snapshot: bool = True
+    checkpoint: bool = True
+    required: bool = False
+    file_dtype: type | None = None
+
+    def empty(self, n: int) -> np.ndarray:
+        return np.zeros((n,) if self.width == 1 else (n, self.width), dtype=self.dtype)
+
+
+F8, I4, I8 = np.float64, np.int32, np.int64
+
+#: every particle field, in snapshot file order
+FIELDS: tuple[Field, ...] = (
+    Field("x", 2, F8, "mm", "position", required=True),
+    Field("v", 2, F8, "km/s", "velocity", required=True),
+    Field("rho", 1, F8, "g/cm^3", "density", required=True),
+    Field("p", 1, F8, "GPa", "pressure (EOS, without the artificial viscosity)",
+          required=True),
+    Field("e", 1, F8, "kJ/g", "specific internal energy", required=True),
+    Field("W", 1, F8, "1", "reactant mass fraction (1 unreacted, 0 burnt; 0 for inert)",
+          required=True),
+    Field("mass", 1, F8, "g/mm", "particle mass per unit depth", required=True),
+    Field("h", 1, F8, "mm", "smoothing length", required=True),
+    Field("material", 1, I4, "1", "material index into material_names", required=True),
+    Field("id", 1, I8, "1", "particle id (survives reordering)", required=True),
+    Field("c", 1, F8, "km/s", "sound speed"),
+    Field("t_light", 1, F8, "us", "programmed-burn lighting time (+inf: never lit)"),
+    Field("p_front", 1, F8, "GPa", "MK-R front pressure memory"),
+    Field("t_shock", 1, F8, "us", "MK-R shock arrival time (+inf: not yet shocked)"),
+    Field("h0", 1, F8, "mm", "smallest smoothing length, h_factor dx", snapshot=False),
+    Field("rho_ref", 1, F8, "g/cm^3", "initial density (variable-h rule, torn-particle floor)",
+          snapshot=False),
+    Field("aux", 2, F8, "1, kJ/g", "mixture-EOS warm start: reactant volume fraction and "
+          "reactant energy", snapshot=False),
+)
+FIELD = {f.name: f for f in FIELDS}
+SNAPSHOT_FIELDS = tuple(f for f in FIELDS if f.snapshot)
+REQUIRED_FIELDS = tuple(f.name for f in FIELDS if f.required)
+CHECKPOINT_FIELDS = tuple(f.name for f in FIELDS if f.checkpoint)
+
+
 class Particles:
-    """All per-particle state.  ``h0`` is the smallest h (h_factor dx) and ``rho_ref`` the
-    initial density, used by the variable-h rule; ``id`` survives reordering.  ``aux`` (N, 2)
-    is the mixture-EOS warm start (reactant volume fraction, reactant energy), ``p_front`` and
+    """All per-particle state, one attribute per entry of ``FIELDS``.  ``h0`` is the smallest
+    h (h_factor dx) and ``rho_ref`` the initial density, used by the variable-h rule; ``id``
+    survives reordering.  ``aux`` (N, 2) is the mixture-EOS warm start, ``p_front`` and
     ``t_shock`` the front memory of the MK-R kinetics (inf: not yet shocked)."""
 
-    x: np.ndarray
-    v: np.ndarray
-    rho: np.ndarray
-    e: np.ndarray
-    mass: np.ndarray
-    h: np.ndarray
-    h0: np.ndarray
-    rho_ref: np.ndarray
-    material: np.ndarray
-    W: np.ndarray
-    t_light: np.ndarray
-    id: np.ndarray
-    p: np.ndarray
-    c: np.ndarray
-    aux: np.ndarray
-    p_front: np.ndarray
-    t_shock: np.ndarray
+    __slots__ = tuple(f.name for f in FIELDS)
+
+    def __init__(self, **arrays: np.ndarray):
+        missing = [f.name for f in FIELDS if f.name not in arrays]
+        unknown = [k for k in arrays if k not in FIELD]
+        if missing or unknown:
+            raise TypeError(f"Particles needs exactly the fields of FIELDS; missing "
+                            f"{missing}, unknown {unknown}")
+        for f in FIELDS:
+            setattr(self, f.name, np.ascontiguousarray(arrays[f.name], dtype=f.dtype))
+
+    @classmethod
+    def empty(cls, n: int) -> Particles:
+        """n particles with every field zero."""
+        return cls(**{f.name: f.empty(n) for f in FIELDS})
 
     @property
     def n(self) -> int:
         return self.rho.shape[0]
 
+    def arrays(self, names=None) -> dict[str, np.ndarray]:
+        """The arrays by name (all fields, or those named)."""
+        return {k: getattr(self, k) for k in (names or FIELD)}
+
     def permute(self, order: np.ndarray) -> None:
         """Reorder every array in place (e.g. by cell, for memory locality)."""
-        for f in fields(self):
+        for f in FIELDS:
             setattr(self, f.name, np.ascontiguousarray(getattr(self, f.name)[order]))
 
     def copy(self) -> Particles:
-        return Particles(**{f.name: getattr(self, f.name).copy() for f in fields(self)})
+        return Particles(**{f.name: getattr(self, f.name).copy() for f in FIELDS})
 
-    def output_fields(self, material_names: list[str]) -> dict[str, np.ndarray]:
-        """Snapshot fields in id order (the output contract of ``detsph.io``)."""
+    def output_fields(self) -> dict[str, np.ndarray]:
+        """The snapshot fields (``Field.snapshot``) in id order (the output contract of
+        ``detsph.io``)."""
         o = np.argsort(self.id, kind="stable")
-        return {
-            "x": self.x[o], "v": self.v[o], "rho": self.rho[o], "p": self.p[o],
-            "e": self.e[o], "W": self.W[o], "mass": self.mass[o], "h": self.h[o],
-            "material": self.material[o].astype(np.int32), "id": self.id[o],
-            "c": self.c[o], "t_light": self.t_light[o], "p_front": self.p_front[o],
-            "t_shock": self.t_shock[o],
-        }
+        return {f.name: getattr(self, f.name)[o] for f in SNAPSHOT_FIELDS}

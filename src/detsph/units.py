@@ -1,6 +1,6 @@
 """Unit system and conversion of deck quantities.
 
-Internal units are coherent (SPEC section 1): length mm, time us, density g/cm^3,
+Internal units are coherent (docs/method.md §1): length mm, time us, density g/cm^3,
 velocity km/s (= mm/us), pressure GPa, specific energy kJ/g (= (km/s)^2), temperature K.
 rho * u^2 in g/cm^3 (km/s)^2 is GPa.
 

@@ -1,4 +1,4 @@
-"""Outcomes of a 2D detonation problem (paper problems 3-6, SPEC section 7): where the
+"""Outcomes of a 2D detonation problem (paper problems 3-6, docs/method.md §7): where the
 detonation and the shock are, how much of the acceptor burned, whether a steady detonation
 formed, and the area of unreacted (dead) zones.
 

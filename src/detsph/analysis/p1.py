@@ -1,4 +1,4 @@
-"""Problem 1 (plane CJ detonation) measured against its exact solution (SPEC section 7).
+"""Problem 1 (plane CJ detonation) measured against its exact solution (docs/method.md §7).
 
 Figures of merit of one snapshot at time t:
 - ``front_half`` / ``front_075``: leading-edge positions where the column-averaged pressure
@@ -15,10 +15,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .cj import PolytropicCJ
+from ..reference.cj import PolytropicCJ
 from .profiles import column_profile, l1_error, leading_crossing
 
-#: the paper's problem 1 explosive (SPEC section 7): rho0, D, gamma of the products
+#: the paper's problem 1 explosive (docs/method.md §7): rho0, D, gamma of the products
 P1_CJ = PolytropicCJ(1.9, 7.53, 2.963158)
 
 

@@ -102,7 +102,8 @@ def run_distance(t, x, x_interface: float, d_cj: float, early: float = 0.4) -> R
 
 
 def power_fit(p: np.ndarray, xstar: np.ndarray) -> tuple[float, float]:
-    """(a, b) of log10(P/GPa) = a - b log10(x*/mm), the form of ``shared/data`` fits."""
+    """(a, b) of log10(P/GPa) = a - b log10(x*/mm), the form of the fits in
+    ``detsph/data/popplot_fits.csv``."""
     ok = np.isfinite(p) & np.isfinite(xstar) & (xstar > 0)
     slope, icpt = np.polyfit(np.log10(xstar[ok]), np.log10(p[ok]), 1)
     return float(icpt), float(-slope)

@@ -1,11 +1,11 @@
-"""Huygens lighting times for programmed burn by fast marching (SPEC section 3).
+"""Huygens lighting times for programmed burn by fast marching (docs/method.md §3).
 
 The lighting time of an explosive particle is t_l = min over detonators of t_det + T(x), with T
 the first-arrival time of the detonation front that runs only inside the explosive(s): the
 solution of the eikonal equation |grad T| = 1/D(x) with T = 0 on the detonator.  Around inert
 inclusions the front bends and leaves shadows; where the wave crosses from one explosive into
 another, each uses its own D along the path (T = integral ds / D).  The straight-line times of
-``programmed.lighting_times`` are the special case of line of sight in one explosive.
+``lighting.straight_times`` are the special case of line of sight in one explosive.
 
 Method (computed once, before the run; numpy and scikit-fmm):
 
@@ -30,7 +30,7 @@ Method (computed once, before the run; numpy and scikit-fmm):
    edge is no worse than the marching error.
 
 Accuracy: first order or better in g near obstacle corners and explosive interfaces (the
-masked boundary is resolved to g/2; measured in ``tests/test_huygens.py``), exact for a plane
+masked boundary is resolved to g/2; measured in ``tests/unit/test_huygens.py``), exact for a plane
 wave running along a grid axis in one explosive.  HE particles that no path reaches (walled in
 by inert material) get t_l = +inf and never light; inert particles get +inf.
 """
@@ -40,23 +40,8 @@ from __future__ import annotations
 import numpy as np
 import skfmm
 
-from ..config import Detonator
-from .programmed import distance
-
-
-def _distance(X: np.ndarray, Y: np.ndarray, det: Detonator) -> np.ndarray:
-    """Distance of the nodes from a point or segment detonator; signed distance
-    (x - point) . normal for a plane."""
-    px, py = det.point
-    if det.type == "plane":
-        return (X - px) * det.normal[0] + (Y - py) * det.normal[1]
-    if det.type == "point":
-        return np.hypot(X - px, Y - py)
-    ax, ay = px, py
-    bx, by = det.end
-    ex, ey = bx - ax, by - ay
-    s = np.clip(((X - ax) * ex + (Y - ay) * ey) / max(ex * ex + ey * ey, 1e-300), 0.0, 1.0)
-    return np.hypot(X - (ax + s * ex), Y - (ay + s * ey))
+from ..problem import Detonator
+from .detonators import distance, signed_distance
 
 
 def paint(x: np.ndarray, speed: np.ndarray, spacing: np.ndarray, origin, g: float,
@@ -115,7 +100,7 @@ def grid_times(spd: np.ndarray, origin, g: float, det: Detonator, periodic=(Fals
     T = np.full(spd.shape, np.inf)
     if not he.any():
         return T
-    d = _distance(X, Y, det)
+    d = signed_distance(X, Y, det)
     dmin = float(d[he].min())
     if det.type == "plane":
         r0 = max(dmin, 0.0) + band * g
@@ -142,7 +127,7 @@ def grid_times(spd: np.ndarray, origin, g: float, det: Detonator, periodic=(Fals
 def lighting_times(x: np.ndarray, speed: np.ndarray, detonators: list[Detonator], *,
                    spacing, dx: float, box, refine: int = 3,
                    periodic=(False, False), snap: float = 0.5) -> np.ndarray:
-    """t_l = min over detonators of t_det + T(x) for particles with D > 0 (SPEC section 3);
+    """t_l = min over detonators of t_det + T(x) for particles with D > 0 (docs/method.md §3);
     +inf for inert particles, unreached explosive and when there is no detonator.
 
     ``spacing`` (per particle or scalar) is each particle's lattice spacing, ``dx`` the domain

@@ -1,4 +1,4 @@
-"""Lee-Tarver ignition and growth kinetics (SPEC section 4.2).
+"""Lee-Tarver ignition and growth kinetics (docs/method.md §4.2).
 
 With F = 1 - W the product fraction, P in GPa, t in us and eta = rho_r/rho0 - 1 the compression
 of the unreacted solid (rho_r the reactant-phase density of the mixture solve):
@@ -16,7 +16,7 @@ Parameter vector: the keys of ``PARAMS`` in order, then rho0 of the reactant.
 
 from __future__ import annotations
 
-from numba import njit
+from ..jit import njit
 
 NAME = "ignition-growth"
 PARAMS: dict[str, str | None] = {
@@ -24,6 +24,10 @@ PARAMS: dict[str, str | None] = {
     "G1": None, "c": None, "d": None, "y": None, "F_G1max": None,
     "G2": None, "e": None, "g": None, "z": None, "F_G2min": None,
 }
+#: named indices into the parameter vector (the order of PARAMS), then the reactant's rho0
+(I_IG, A, B, X, F_IGMAX, G1, C, D, Y, F_G1MAX, G2, E, G, Z, F_G2MIN) = (
+    list(PARAMS).index(k) for k in PARAMS)
+RHO0 = len(PARAMS)
 
 
 def check(params: dict[str, float]) -> str | None:
@@ -36,19 +40,19 @@ def check(params: dict[str, float]) -> str | None:
     return None
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def rate(W, P, rho_r, P_front, t_since_shock, par):
     """dW/dt (<= 0) of one particle."""
     F = 1.0 - W
     if W <= 0.0:
         return 0.0
     dF = 0.0
-    eta = rho_r / par[15] - 1.0 - par[1]
-    if F < par[4] and eta > 0.0:
-        dF += par[0] * W ** par[2] * eta ** par[3]
+    eta = rho_r / par[RHO0] - 1.0 - par[A]
+    if F < par[F_IGMAX] and eta > 0.0:
+        dF += par[I_IG] * W ** par[B] * eta ** par[X]
     if P > 0.0:
-        if F < par[9] and F > 0.0:
-            dF += par[5] * W ** par[6] * F ** par[7] * P ** par[8]
-        if F > par[14] and F > 0.0:
-            dF += par[10] * W ** par[11] * F ** par[12] * P ** par[13]
+        if F < par[F_G1MAX] and F > 0.0:
+            dF += par[G1] * W ** par[C] * F ** par[D] * P ** par[Y]
+        if F > par[F_G2MIN] and F > 0.0:
+            dF += par[G2] * W ** par[E] * F ** par[G] * P ** par[Z]
     return -dF

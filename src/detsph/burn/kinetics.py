@@ -14,31 +14,23 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-from numba import njit, prange
-
 from ..eos import mixture
+from ..jit import njit, prange
 from . import ignition_growth, mk
 
 NONE, PROGRAMMED, IGNITION_GROWTH, MK = 0, 1, 2, 3
 KIND_OF_MODEL = {"programmed": PROGRAMMED, ignition_growth.NAME: IGNITION_GROWTH, mk.NAME: MK}
 MODULES = {ignition_growth.NAME: ignition_growth, mk.NAME: mk}
-#: length of a material's kinetics parameter vector
+#: length of a material's kinetics parameter vector (packed by ``solver.tables``)
 NBURN = 24
+#: W may change by at most this much in one kinetics sub-step (the sub-cycling)
+DW_SUBSTEP = 0.002
+#: the burn time-step limiter: W may change by at most this much in one hydro step,
+#: dt <= DW_STEP / max |dW/dt| (SPH and the 1D grid code)
+DW_STEP = 0.1
 
 
-def param_vector(model: str, params: dict[str, float], rho0: float) -> np.ndarray:
-    """Pack a kinetics model's parameters (and the reactant rho0 after them for I&G)."""
-    vec = np.zeros(NBURN)
-    if model in MODULES:
-        keys = list(MODULES[model].PARAMS)
-        for j, key in enumerate(keys):
-            vec[j] = params[key]
-        vec[len(keys)] = rho0
-    return vec
-
-
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def rate(kind, par, W, P, rho_r, P_front, t_since_shock):
     """dW/dt of one particle for the material's kinetics model (0 for none)."""
     if kind == IGNITION_GROWTH:
@@ -48,14 +40,14 @@ def rate(kind, par, W, P, rho_r, P_front, t_since_shock):
     return 0.0
 
 
-@njit(cache=True)
+@njit
 def _reactant_density(rho, W, phi):
     if W >= 1.0 - mixture.W_PURE or not (phi > 0.0 and phi <= 1.0):
         return rho
     return W * rho / phi
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True)
 def react(n, t, dt, mat, bkind, bpar, q, kind, par, pmin, rho, e, W, aux, p, c, p_front,
           t_shock, drho, mass, hlen, dw_max, rate_out):
     """Advance the kinetics of the first n particles over [t, t + dt].  ``hlen``: each

@@ -1,7 +1,7 @@
 """MK-R: our reconstruction [rec] of the Morozov-Karpenko shock-sensitivity kinetics.
 
 Reference (not obtained): V. G. Morozov, I. I. Karpenko et al., Khim. Fiz. 14 (2-3), 32 (1995).
-Neither its equations nor its parameters could be found (SPEC section 4.1); everything here is
+Neither its equations nor its parameters could be found (docs/method.md §4.1); everything here is
 our reconstruction, built to have the property the paper uses the model for: the reaction is
 governed by the state at the shock front, so a weak or decaying shock leaves unreacted HE.
 
@@ -28,14 +28,15 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from ..jit import njit
 
 NAME = "mk"
 PARAMS: dict[str, str | None] = {
     "P_star": "pressure", "P_ref": "pressure", "m": None, "nu": None, "k": None,
     "G_c": None, "z": None, "W_c": None, "P_trig": "pressure", "tau_f": "time",
 }
-P_TRIG, TAU_F = 8, 9
+#: named indices into the parameter vector (the order of PARAMS)
+P_STAR, P_REF, M, NU, K, G_C, Z, W_C, P_TRIG, TAU_F = (list(PARAMS).index(k) for k in PARAMS)
 #: a captured shock's rise, in smoothing lengths (the front-memory window, ``memory``)
 RISE_H = 4.0
 
@@ -51,25 +52,25 @@ def check(params: dict[str, float]) -> str | None:
     return None
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def rate(W, P, rho_r, P_front, t_since_shock, par):
     """dW/dt (<= 0) of one particle; zero for an unshocked particle or below P*."""
-    if W <= 0.0 or not t_since_shock >= 0.0 or P_front <= par[0] or P <= 0.0:
+    if W <= 0.0 or not t_since_shock >= 0.0 or P_front <= par[P_STAR] or P <= 0.0:
         return 0.0
-    pref = par[1]
+    pref = par[P_REF]
     s = (-math.log(W)) ** (1.0 / 3.0) if W < 1.0 else 0.0
-    dsdt = par[4] * ((P_front - par[0]) / pref) ** (par[2] / 3.0) * (P / pref) ** par[3]
+    dsdt = par[K] * ((P_front - par[P_STAR]) / pref) ** (par[M] / 3.0) * (P / pref) ** par[NU]
     # d/dt exp(-s^3) = -3 s^2 W ds/dt; at s = 0 seed the growth: s^2 -> its value after one
     # unit of s (the Avrami start is s^3 = (k t)^3, so W = exp(-(k t)^3) from the arrival)
     r = -3.0 * s * s * W * dsdt
     if s == 0.0:
         r = -1e-12
-    if W < par[7]:
-        r -= par[5] * W ** (2.0 / 3.0) * (P / pref) ** par[6]
+    if W < par[W_C]:
+        r -= par[G_C] * W ** (2.0 / 3.0) * (P / pref) ** par[Z]
     return r
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def memory(P, drho, t, P_front, t_shock, par, window):
     """Updated (P_front, t_shock) of one particle after a step ending at time t; ``window``
     is its memory window, max(tau_f, RISE_H h / c) (see the module docstring)."""

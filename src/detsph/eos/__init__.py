@@ -15,9 +15,7 @@ mixture warm start and counts failed mixture solves.
 
 from __future__ import annotations
 
-import numpy as np
-from numba import njit, prange
-
+from ..jit import njit, prange
 from . import mixture
 from .dispatch import (
     JWL,
@@ -39,11 +37,11 @@ ALL_KINDS = {**KINDS, "mixture": MIXTURE}
 NPAR_MAT = mixture.NPAR_MIX
 
 __all__ = ["ALL_KINDS", "JWL", "KINDS", "MG_TAIT", "MG_USUP", "MIXTURE", "MODULES", "NPAR",
-           "NPAR_MAT", "POLYTROPIC", "energy_of", "param_vector", "state", "temperature_of",
+           "NPAR_MAT", "POLYTROPIC", "energy_of", "mixture", "state", "temperature_of",
            "update_state"]
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True)
 def update_state(n, mat, kind, par, pmin, rho, e, W, aux, p, c):
     """p[i], c[i] from (rho[i], e[i], W[i]) for the first n particles, by material.
 
@@ -64,12 +62,3 @@ def update_state(n, mat, kind, par, pmin, rho, e, W, aux, p, c):
         else:
             p[i], c[i] = state(kind[k], par[k], pmin[k], rho[i], e[i])
     return fails
-
-
-def param_vector(eos_name: str, params: dict[str, float]) -> np.ndarray:
-    """Pack a pure-phase material's EOS parameters into a material parameter vector."""
-    mod = MODULES[KINDS[eos_name]]
-    vec = np.zeros(NPAR_MAT)
-    for j, key in enumerate(mod.PARAMS):
-        vec[j] = params[key]
-    return vec

@@ -18,8 +18,8 @@ mg_usup (Mie-Gruneisen on a linear Us-up Hugoniot), jwl (JWL with constant Cv).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from ..jit import njit
 from . import jwl, mg_tait, mg_usup, polytropic
 
 #: EOS modules by kind id (the index is stored per material)
@@ -36,7 +36,7 @@ JWL = KINDS["jwl"]
 assert all(len(m.PARAMS) <= NPAR for m in MODULES)
 
 
-@njit(cache=True)
+@njit
 def state(kind: int, par, pmin: float, rho: float, e: float):
     """Pressure and sound speed of one particle; pressure floored at the tension limit pmin."""
     if kind == POLYTROPIC:
@@ -59,7 +59,7 @@ def state(kind: int, par, pmin: float, rho: float, e: float):
     return p, c
 
 
-@njit(cache=True)
+@njit
 def temperature_of(kind: int, par, rho: float, e: float) -> float:
     """Temperature (K) of one particle; NaN for an EOS without one (polytropic)."""
     if kind == MG_TAIT:
@@ -71,7 +71,7 @@ def temperature_of(kind: int, par, rho: float, e: float) -> float:
     return np.nan
 
 
-@njit(cache=True)
+@njit
 def energy_of(kind: int, par, rho: float, T: float) -> float:
     """Specific internal energy (kJ/g) at density rho and temperature T; NaN without one."""
     if kind == MG_TAIT:

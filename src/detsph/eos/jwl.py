@@ -15,7 +15,7 @@ JWL isentrope is E = e0(V) + k V^-w, and on it T = k V^-w/Cv (T ~ V^-w on an ise
 Gamma = w is constant), so T = (e + e_ref - e0(V))/Cv is exact and satisfies
 (de/dV)_T = T (dP/dT)_V - P.
 
-Energy convention (SPEC section 5, "released by the burn source"):
+Energy convention (docs/method.md §5, "released by the burn source"):
 
 * products: e is the specific internal energy including the heat Q released by the burn, on
   the scale where the unreacted HE at (rho0, T0) has e = 0; the published E0 (per unit initial
@@ -35,8 +35,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from ..jit import njit
 from .common import C2_MIN, T0
 
 NAME = "jwl"
@@ -51,6 +50,9 @@ PARAMS: dict[str, str | None] = {
     "Cv": "specific_heat",
     "e_ref": "specific_energy",
 }
+#: named indices into the parameter vector (the order of PARAMS)
+RHO0, A, B, R1, R2, OMEGA, CV, E_REF = (list(PARAMS).index(k) for k in
+    ("rho0", "A", "B", "R1", "R2", "omega", "Cv", "e_ref"))
 
 
 def check(params: dict[str, float]) -> str | None:
@@ -68,24 +70,24 @@ def reference_offset(params: dict[str, float], t0: float = T0) -> float:
     return e0 + params["Cv"] * t0
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def pressure(rho: float, e: float, par) -> float:
     """P = A (1 - w/(R1 V)) e^(-R1 V) + B (1 - w/(R2 V)) e^(-R2 V) + w rho (e + e_ref)."""
-    a, b, r1, r2, w = par[1], par[2], par[3], par[4], par[5]
-    v = par[0] / rho
+    a, b, r1, r2, w = par[A], par[B], par[R1], par[R2], par[OMEGA]
+    v = par[RHO0] / rho
     return (a * (1.0 - w / (r1 * v)) * math.exp(-r1 * v)
             + b * (1.0 - w / (r2 * v)) * math.exp(-r2 * v)
-            + w * rho * (e + par[7]))
+            + w * rho * (e + par[E_REF]))
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def sound_speed(rho: float, e: float, par) -> float:
     """c^2 = -f'(V) V/rho + w E + w P/rho, floored at C2_MIN."""
-    a, b, r1, r2, w = par[1], par[2], par[3], par[4], par[5]
-    v = par[0] / rho
+    a, b, r1, r2, w = par[A], par[B], par[R1], par[R2], par[OMEGA]
+    v = par[RHO0] / rho
     x1 = math.exp(-r1 * v)
     x2 = math.exp(-r2 * v)
-    big_e = e + par[7]
+    big_e = e + par[E_REF]
     p = a * (1.0 - w / (r1 * v)) * x1 + b * (1.0 - w / (r2 * v)) * x2 + w * rho * big_e
     df = (a * x1 * (w / (r1 * v * v) - r1 + w / v)
           + b * x2 * (w / (r2 * v * v) - r2 + w / v))
@@ -93,21 +95,21 @@ def sound_speed(rho: float, e: float, par) -> float:
     return math.sqrt(c2) if c2 > C2_MIN else math.sqrt(C2_MIN)
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def cold_energy(rho: float, par) -> float:
     """e0(V) = [(A/R1) e^(-R1 V) + (B/R2) e^(-R2 V)]/rho0, the T = 0 isentrope (JWL scale)."""
-    v = par[0] / rho
-    return (par[1] / par[3] * math.exp(-par[3] * v)
-            + par[2] / par[4] * math.exp(-par[4] * v)) / par[0]
+    v = par[RHO0] / rho
+    return (par[A] / par[R1] * math.exp(-par[R1] * v)
+            + par[B] / par[R2] * math.exp(-par[R2] * v)) / par[RHO0]
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def temperature(rho: float, e: float, par) -> float:
     """T = (e + e_ref - e0(V))/Cv (K)."""
-    return (e + par[7] - cold_energy(rho, par)) / par[6]
+    return (e + par[E_REF] - cold_energy(rho, par)) / par[CV]
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def energy_at_temperature(rho: float, T: float, par) -> float:
     """e = e0(V) + Cv T - e_ref, the inverse of ``temperature`` at fixed rho."""
-    return cold_energy(rho, par) + par[6] * T - par[7]
+    return cold_energy(rho, par) + par[CV] * T - par[E_REF]

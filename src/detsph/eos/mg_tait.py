@@ -1,4 +1,4 @@
-"""Mie-Gruneisen EOS on a Tait cold curve: the paper's inert-material form (SPEC section 5).
+"""Mie-Gruneisen EOS on a Tait cold curve: the paper's inert-material form (docs/method.md §5).
 
 With delta = rho/rho0 the cold (reference) curve is the Tait isentrope through (rho0, e = 0)
 
@@ -28,8 +28,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from ..jit import njit
 from .common import C2_MIN, T0
 
 NAME = "mg_tait"
@@ -41,6 +40,9 @@ PARAMS: dict[str, str | None] = {
     "h": None,
     "Cv": "specific_heat",
 }
+#: named indices into the parameter vector (the order of PARAMS)
+RHO0, C0, N, H, CV = (list(PARAMS).index(k) for k in
+    ("rho0", "c0", "n", "h", "Cv"))
 
 
 def check(params: dict[str, float]) -> str | None:
@@ -55,10 +57,10 @@ def check(params: dict[str, float]) -> str | None:
     return None
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def cold(rho: float, par):
     """Cold-curve pressure Pc and energy Ec at density rho."""
-    rho0, c0, n = par[0], par[1], par[2]
+    rho0, c0, n = par[RHO0], par[C0], par[N]
     d = rho / rho0
     dn1 = d ** (n - 1.0)
     pc = rho0 * c0 * c0 / n * (dn1 * d - 1.0)
@@ -66,31 +68,31 @@ def cold(rho: float, par):
     return pc, ec
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def pressure(rho: float, e: float, par) -> float:
     """P = Pc + (h - 1) rho (e - Ec)."""
     pc, ec = cold(rho, par)
-    return pc + (par[3] - 1.0) * rho * (e - ec)
+    return pc + (par[H] - 1.0) * rho * (e - ec)
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def sound_speed(rho: float, e: float, par) -> float:
     """c = sqrt(c0^2 delta^(n-1) + h (h-1) (e - Ec)), c^2 floored at C2_MIN."""
-    c0, n, h = par[1], par[2], par[3]
+    c0, n, h = par[C0], par[N], par[H]
     pc, ec = cold(rho, par)
-    c2 = c0 * c0 * (rho / par[0]) ** (n - 1.0) + h * (h - 1.0) * (e - ec)
+    c2 = c0 * c0 * (rho / par[RHO0]) ** (n - 1.0) + h * (h - 1.0) * (e - ec)
     return math.sqrt(c2) if c2 > C2_MIN else math.sqrt(C2_MIN)
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def temperature(rho: float, e: float, par) -> float:
     """T = T0 delta^(h-1) + (e - Ec)/Cv (K)."""
     pc, ec = cold(rho, par)
-    return T0 * (rho / par[0]) ** (par[3] - 1.0) + (e - ec) / par[4]
+    return T0 * (rho / par[RHO0]) ** (par[H] - 1.0) + (e - ec) / par[CV]
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def energy_at_temperature(rho: float, T: float, par) -> float:
     """e = Ec + Cv (T - T0 delta^(h-1)), the inverse of ``temperature`` at fixed rho."""
     pc, ec = cold(rho, par)
-    return ec + par[4] * (T - T0 * (rho / par[0]) ** (par[3] - 1.0))
+    return ec + par[CV] * (T - T0 * (rho / par[RHO0]) ** (par[H] - 1.0))

@@ -1,4 +1,4 @@
-"""Mie-Gruneisen EOS on the linear Us-up shock Hugoniot (SPEC section 5), Gamma rho = const.
+"""Mie-Gruneisen EOS on the linear Us-up shock Hugoniot (docs/method.md §5), Gamma rho = const.
 
 With eta = 1 - rho0/rho and G = Gamma0 rho0 (so Gamma(rho) = Gamma0 rho0/rho):
 
@@ -37,8 +37,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from ..jit import njit
 from .common import C2_MIN, GL_W, GL_X, T0
 
 NAME = "mg_usup"
@@ -50,6 +49,9 @@ PARAMS: dict[str, str | None] = {
     "gamma0": None,
     "Cv": "specific_heat",
 }
+#: named indices into the parameter vector (the order of PARAMS)
+RHO0, C0, S, GAMMA0, CV = (list(PARAMS).index(k) for k in
+    ("rho0", "c0", "s", "gamma0", "Cv"))
 
 #: the Hugoniot form is used while 1 - s eta >= DMIN; beyond it Pr continues linearly
 DMIN = 0.1
@@ -67,22 +69,22 @@ def check(params: dict[str, float]) -> str | None:
     return None
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def _eta_c(s: float) -> float:
     return (1.0 - DMIN) / s if s > 0.0 else 2.0
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def _hug(eta: float, k: float, s: float):
     """Hugoniot pressure and d/d eta, k = rho0 c0^2."""
     d = 1.0 - s * eta
     return k * eta / (d * d), k * (1.0 + s * eta) / (d * d * d)
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def reference(eta: float, par):
     """Reference pressure Pr, energy Er and their derivatives d/d eta."""
-    rho0, c0, s = par[0], par[1], par[2]
+    rho0, c0, s = par[RHO0], par[C0], par[S]
     k = rho0 * c0 * c0
     if eta < 0.0:
         pr, dpr = k * eta, k
@@ -98,19 +100,19 @@ def reference(eta: float, par):
     return pr, dpr, er, der
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def pressure(rho: float, e: float, par) -> float:
     """P = Pr + Gamma0 rho0 (e - Er)."""
-    eta = 1.0 - par[0] / rho
+    eta = 1.0 - par[RHO0] / rho
     pr, dpr, er, der = reference(eta, par)
-    return pr + par[3] * par[0] * (e - er)
+    return pr + par[GAMMA0] * par[RHO0] * (e - er)
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def sound_speed(rho: float, e: float, par) -> float:
     """c^2 = (Pr' - G Er') rho0/rho^2 + G P/rho^2, floored at C2_MIN."""
-    rho0 = par[0]
-    g = par[3] * rho0
+    rho0 = par[RHO0]
+    g = par[GAMMA0] * rho0
     eta = 1.0 - rho0 / rho
     pr, dpr, er, der = reference(eta, par)
     p = pr + g * (e - er)
@@ -118,10 +120,10 @@ def sound_speed(rho: float, e: float, par) -> float:
     return math.sqrt(c2) if c2 > C2_MIN else math.sqrt(C2_MIN)
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def _isentrope_part(a: float, b: float, eta: float, par) -> float:
     """int_a^b Pr(x) (2 - Gamma0 x) exp(Gamma0 (eta - x)) dx by Gauss-Legendre."""
-    g0 = par[3]
+    g0 = par[GAMMA0]
     acc = 0.0
     for i in range(GL_X.size):
         x = a + (b - a) * GL_X[i]
@@ -130,28 +132,28 @@ def _isentrope_part(a: float, b: float, eta: float, par) -> float:
     return acc * (b - a)
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def isentrope(rho: float, par):
     """Energy Es and temperature Ts on the isentrope through (rho0, e = 0, T0)."""
-    rho0 = par[0]
+    rho0 = par[RHO0]
     eta = 1.0 - rho0 / rho
-    ec = _eta_c(par[2])
+    ec = _eta_c(par[S])
     if eta > ec:
         q = _isentrope_part(0.0, ec, eta, par) + _isentrope_part(ec, eta, eta, par)
     else:
         q = _isentrope_part(0.0, eta, eta, par)
-    return q / (2.0 * rho0), T0 * math.exp(par[3] * eta)
+    return q / (2.0 * rho0), T0 * math.exp(par[GAMMA0] * eta)
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def temperature(rho: float, e: float, par) -> float:
     """T = Ts + (e - Es)/Cv (K)."""
     es, ts = isentrope(rho, par)
-    return ts + (e - es) / par[4]
+    return ts + (e - es) / par[CV]
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def energy_at_temperature(rho: float, T: float, par) -> float:
     """e = Es + Cv (T - Ts), the inverse of ``temperature`` at fixed rho."""
     es, ts = isentrope(rho, par)
-    return es + par[4] * (T - ts)
+    return es + par[CV] * (T - ts)

@@ -1,4 +1,4 @@
-"""Mixture EOS P(rho, E, W) of a reacting explosive (SPEC section 5).
+"""Mixture EOS P(rho, E, W) of a reacting explosive (docs/method.md §5).
 
 A particle of density rho, specific energy e and reactant mass fraction W is a mixture of
 reactant (mass W) and products (mass 1 - W) with additive volumes and energies,
@@ -29,11 +29,12 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from ..jit import njit
 from .dispatch import NPAR, state, temperature_of
 
 NPAR_MIX = 2 + 2 * NPAR
+#: layout of the parameter vector: the two phases' EOS kinds, then their vectors
+KIND_R, KIND_P, REACTANT, PRODUCTS = 0, 1, 2, 2 + NPAR
 #: pure-phase thresholds on W
 W_PURE = 1e-4
 #: residual scales: pressure (GPa) and temperature (K)
@@ -42,14 +43,14 @@ _TS = 100.0
 _MAXIT = 40
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def _phases(par):
-    k_r = int(par[0])
-    k_p = int(par[1])
-    return k_r, par[2:2 + NPAR], k_p, par[2 + NPAR:2 + 2 * NPAR]
+    k_r = int(par[KIND_R])
+    k_p = int(par[KIND_P])
+    return k_r, par[REACTANT:REACTANT + NPAR], k_p, par[PRODUCTS:PRODUCTS + NPAR]
 
 
-@njit(cache=True)
+@njit
 def _residual(par, rho, e, W, phi, er):
     """(P_r - P_p)/_PS, (T_r - T_p)/_TS, P_r, c_r, P_p, c_p at a trial split."""
     k_r, pr_, k_p, pp_ = _phases(par)
@@ -63,7 +64,7 @@ def _residual(par, rho, e, W, phi, er):
     return (p_r - p_p) / _PS, (t_r - t_p) / _TS, p_r, c_r, p_p, c_p
 
 
-@njit(cache=True)
+@njit
 def _wood(rho, phi, W, p_r, c_r, c_p):
     rho_r = W * rho / phi
     rho_p = (1.0 - W) * rho / (1.0 - phi)
@@ -71,7 +72,7 @@ def _wood(rho, phi, W, p_r, c_r, c_p):
     return math.sqrt(1.0 / (rho * inv))
 
 
-@njit(cache=True)
+@njit
 def solve(par, pmin, rho, e, W, phi0, er0):
     """Mixture state: (p, c, phi, e_r, ok).  phi0, er0: warm start (phi0 outside (0, 1):
     none)."""

@@ -1,19 +1,21 @@
-"""Polytropic (ideal-gas) EOS, P = (gamma - 1) rho E (SPEC section 5).
+"""Polytropic (ideal-gas) EOS, P = (gamma - 1) rho E (docs/method.md §5).
 
 Used for the detonation products of problem 1 (gamma = 2.963158 from the paper's CJ state,
-SPEC section 7) and for the gas-dynamics verification tests (Sod, gamma = 1.4).
-Parameter vector: ``par[0] = gamma``.
+docs/method.md §7) and for the gas-dynamics verification tests (Sod, gamma = 1.4).
+Parameter vector: ``par[GAMMA] = gamma``.
 """
 
 from __future__ import annotations
 
 import math
 
-from numba import njit
+from ..jit import njit
 
 NAME = "polytropic"
 #: deck parameters in the order of the parameter vector, with their dimension (None: a number)
 PARAMS: dict[str, str | None] = {"gamma": None}
+#: named index into the parameter vector (the order of PARAMS)
+GAMMA = list(PARAMS).index("gamma")
 
 
 def check(params: dict[str, float]) -> str | None:
@@ -23,15 +25,15 @@ def check(params: dict[str, float]) -> str | None:
     return None
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def pressure(rho: float, e: float, par) -> float:
     """P = (gamma - 1) rho e."""
-    return (par[0] - 1.0) * rho * e
+    return (par[GAMMA] - 1.0) * rho * e
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def sound_speed(rho: float, e: float, par) -> float:
     """c = sqrt(gamma (gamma - 1) e); zero for e <= 0 (cold unreacted HE carries no pressure)."""
-    g = par[0]
+    g = par[GAMMA]
     c2 = g * (g - 1.0) * e
     return math.sqrt(c2) if c2 > 0.0 else 0.0

@@ -1,1 +1,1 @@
-"""SPH hydrodynamics schemes, one per module; ``classic`` is the paper's (SPEC section 2)."""
+"""SPH hydrodynamics schemes, one per module; ``classic`` is the paper's (docs/method.md §2)."""

@@ -1,4 +1,4 @@
-"""The paper's SPH equations (SPEC section 2, eqs. (2)-(4)) as one parallel pair loop.
+"""The paper's SPH equations (docs/method.md §2, eqs. (2)-(4)) as one parallel pair loop.
 
 For every real particle i, summing over its neighbours k (real or ghost):
 
@@ -22,13 +22,12 @@ from __future__ import annotations
 
 import math
 
-from numba import njit, prange
-
+from ..jit import njit, prange
 from ..kernels import SUPPORT, dw_sym, w_sym
-from ..viscosity import monaghan
+from .viscosity import monaghan
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True)
 def rates(n, x, v, rho, prho2, c, h, m, offsets, nbr, alpha, beta, eta2, volume_form,
           pdv_energy, drho, dv, de, vsig):
     """Rates of the first n particles from the state of all (real + ghost) particles.
@@ -81,7 +80,7 @@ def rates(n, x, v, rho, prho2, c, h, m, offsets, nbr, alpha, beta, eta2, volume_
         vsig[i] = ci + math.sqrt(vxi * vxi + vyi * vyi) + 1.2 * (alpha * ci + beta * mumax)
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True)
 def shepard_density(n, x, h, m, rho, offsets, nbr, out):
     """Initial density smoothed across material interfaces (an option beyond the paper):
 

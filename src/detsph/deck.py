@@ -1,0 +1,445 @@
+"""Deck loading: TOML -> typed, validated dataclasses, with ``--set key=value`` overrides.
+
+A deck (see ``problems/*.toml``) has the sections
+
+    [problem]     name, title
+    [time]        end, cfl, force_factor
+    [resolution]  n (particles along x over the domain) or dx
+    [domain]      x = [xmin, xmax]; y = [ymin, ymax] or rows = N (a strip N particles high)
+    [boundary]    left, right, bottom, top: "wall" | "symmetry" | "free" | "periodic"
+    [sph]         alpha, beta, h_factor (h = h_factor dx), variable_h, h_max (cap on h/h0 with
+                  variable h, default 3), eta2 (times h^2), skin,
+                  continuity: "paper" (eq. (2), sum of m_k) or "volume" (rho_i sum m_k/rho_k),
+                  initial_density: "deck" or "smoothed" (Shepard-normalised SPH sum at t = 0,
+                  spreads density jumps between regions over the kernel),
+                  energy: "paper" (eq. (4), symmetric in P_i, P_k) or "pdv" (P_i only:
+                  de_i = -(P_i/rho_i) div v + viscous heating; no pdV work on a particle
+                  without pressure, e.g. unreacted HE torn at an interface; also conservative)
+    [output]      times = [...], every
+    [materials.NAME]   from = "shipped-set" (see detsph.materials) or an inline table
+    [[regions]]   material, velocity, density, energy, spacing (this region's lattice
+                  spacing; default dx), shape and its keys (see ``detsph.geometry``):
+                  shape = "rectangle" (default): x, y (default: the domain's);
+                  shape = "polygon": vertices = [[x, y], ...] (at least 3, a simple polygon);
+                  shape = "disc" | "annulus": centre = [x, y], r_outer, r_inner (annulus;
+                  disc: default 0), angles = [a0, a1] (degrees, default the full circle)
+    [[detonators]] type = "plane" | "line" | "point", time, point, normal, end
+    [burn]        lighting = "huygens" (default: shortest paths inside the explosives by fast
+                  marching, docs/method.md §3) | "straight" (straight-line distances);
+                  fmm_refine (odd; fast-marching grid spacing dx / fmm_refine, default 3)
+
+Every dimensional number carries a unit ("6 cm", "3 us"); lengths may be in cm as the paper
+writes them.  Errors are :class:`DeckError` with the file, the line, the key path, the value and
+what was expected.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import geometry
+from . import materials as materials_pkg
+from .errors import DeckError
+from .problem import (
+    BOUNDARY_TYPES,
+    CONTINUITY_FORMS,
+    DETONATOR_TYPES,
+    ENERGY_FORMS,
+    INITIAL_DENSITY,
+    LIGHTING_METHODS,
+    SHAPES,
+    SIDES,
+    Boundaries,
+    Detonator,
+    Domain,
+    LightingSpec,
+    Material,
+    OutputSpec,
+    Problem,
+    Region,
+    SPHSpec,
+    TimeSpec,
+    default_of,
+)
+from .units import UnitError, parse_quantity
+from .validate import (
+    Where,
+    check_keys,
+    choice,
+    flag,
+    interval,
+    is_index,
+    number,
+    pair,
+    quantity,
+)
+
+PROBLEMS_DIRS = (
+    Path(__file__).parent / "problems",  # installed wheel
+    Path(__file__).resolve().parents[2] / "problems",  # source checkout / editable install
+)
+
+
+# ----------------------------------------------------------------------------- overrides
+def _parse_value(text: str) -> Any:
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text
+
+
+def apply_overrides(deck: dict, overrides: list[str]) -> dict:
+    """Apply ``key.path=value`` overrides (value read as TOML, else as a string)."""
+    for item in overrides:
+        if "=" not in item:
+            raise DeckError(f"--set {item!r}: expected key.path=value")
+        key, text = item.split("=", 1)
+        parts = key.strip().split(".")
+        node: Any = deck
+        for j, p in enumerate(parts[:-1]):
+            if isinstance(node, list):
+                if not is_index(p) or int(p) >= len(node):
+                    raise DeckError(f"--set {item!r}: '{'.'.join(parts[:j + 1])}' is not an index")
+                node = node[int(p)]
+            else:
+                node = node.setdefault(p, {})
+            if not isinstance(node, dict | list):
+                raise DeckError(f"--set {item!r}: '{'.'.join(parts[:j + 1])}' is not a table")
+        last = parts[-1]
+        if isinstance(node, list):
+            if not is_index(last) or int(last) >= len(node):
+                raise DeckError(f"--set {item!r}: '{last}' is not an index")
+            node[int(last)] = _parse_value(text.strip())
+        else:
+            node[last] = _parse_value(text.strip())
+    return deck
+
+
+def _deep_merge(base: dict, over: dict) -> dict:
+    """``base`` with ``over`` laid on top, tables merged key by key (a deck may change one EOS
+    constant of a shipped material)."""
+    out = dict(base)
+    for k, v in over.items():
+        out[k] = _deep_merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k),
+                                                                               dict) else v
+    return out
+
+
+def find_deck(name: str | Path) -> Path:
+    """A deck path, or a shipped problem by name or prefix (``p1`` -> p1_plane_detonation.toml)."""
+    p = Path(name)
+    if p.is_file():
+        return p
+    for d in PROBLEMS_DIRS:
+        if d.is_dir():
+            hits = sorted(d.glob(f"{p.stem}*.toml"))
+            if hits:
+                return hits[0]
+    raise DeckError(f"deck '{name}' not found (neither a file nor a shipped problem name)")
+
+
+# ----------------------------------------------------------------------------- loading
+def load_deck(path: str | Path, overrides: list[str] | None = None) -> Problem:
+    """Load, override and validate a deck; raises :class:`DeckError` on any bad input."""
+    path = find_deck(path)
+    text = path.read_text()
+    try:
+        deck = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise DeckError(f"{path}: not valid TOML: {exc}") from None
+    apply_overrides(deck, list(overrides or []))
+    return problem_from_dict(deck, source=str(path), text=text)
+
+
+def problem_from_dict(deck: dict, source: str = "<deck>", text: str = "") -> Problem:
+    """Validate a deck dictionary (see the module docstring) into a :class:`Problem`."""
+    ctx = Where(source, text)
+    sections = ("problem", "time", "resolution", "domain", "boundary", "sph", "output",
+                "materials", "regions", "detonators", "burn")
+    check_keys(ctx, deck, sections, [])
+
+    pt = deck.get("problem", {})
+    check_keys(ctx, pt, ("name", "title", "description"), ["problem"])
+    name = str(pt.get("name", Path(source).stem))
+
+    tt = deck.get("time")
+    if tt is None:
+        raise ctx.error(["time"], "missing section (needs at least end = \"<time>\")")
+    check_keys(ctx, tt, ("end", "cfl", "force_factor"), ["time"])
+    time = TimeSpec(
+        end=quantity(ctx, tt, "end", "time", ["time"], positive=True),
+        cfl=number(ctx, tt, "cfl", ["time"], default_of(TimeSpec, "cfl"), positive=True),
+        force_factor=number(ctx, tt, "force_factor", ["time"],
+                            default_of(TimeSpec, "force_factor"), positive=True),
+    )
+    if time.cfl > 1.0:
+        raise ctx.error(["time", "cfl"], f"= {time.cfl}: a CFL number above 1 is unstable")
+
+    dt_ = deck.get("domain")
+    if dt_ is None:
+        raise ctx.error(["domain"], "missing section (x = [min, max] and y or rows)")
+    check_keys(ctx, dt_, ("x", "y", "rows"), ["domain"])
+    xr = interval(ctx, dt_, "x", ["domain"])
+
+    rt = deck.get("resolution")
+    if rt is None:
+        raise ctx.error(["resolution"], "missing section (n = particles along x, or dx)")
+    check_keys(ctx, rt, ("n", "dx"), ["resolution"])
+    if ("n" in rt) == ("dx" in rt):
+        raise ctx.error(["resolution"], "give exactly one of n (particles along x) or dx")
+    if "n" in rt:
+        n = number(ctx, rt, "n", ["resolution"], positive=True, integer=True)
+        dx = (xr[1] - xr[0]) / n
+    else:
+        dx = quantity(ctx, rt, "dx", "length", ["resolution"], positive=True)
+        n = round((xr[1] - xr[0]) / dx)
+        if abs(n * dx - (xr[1] - xr[0])) > 1e-9 * (xr[1] - xr[0]):
+            raise ctx.error(["resolution", "dx"], "the domain length in x is not a whole "
+                            "number of dx")
+
+    if ("y" in dt_) == ("rows" in dt_):
+        raise ctx.error(["domain"], "give exactly one of y = [min, max] or rows = N")
+    if "rows" in dt_:
+        rows = number(ctx, dt_, "rows", ["domain"], positive=True, integer=True)
+        yr = (0.0, rows * dx)
+    else:
+        yr = interval(ctx, dt_, "y", ["domain"])
+    domain = Domain(x=xr, y=yr, dx=dx)
+
+    bt = deck.get("boundary", {})
+    check_keys(ctx, bt, SIDES, ["boundary"])
+    boundary = Boundaries(**{s: choice(ctx, bt, s, BOUNDARY_TYPES, ["boundary"],
+                                       default_of(Boundaries, s)) for s in SIDES})
+    for a, b in (("left", "right"), ("bottom", "top")):
+        if (boundary.side(a) == "periodic") != (boundary.side(b) == "periodic"):
+            raise ctx.error(["boundary", a], f"periodic needs both {a} and {b} periodic")
+
+    st = deck.get("sph", {})
+    check_keys(ctx, st, ("alpha", "beta", "h_factor", "variable_h", "h_max", "eta2", "skin",
+                          "continuity", "initial_density", "energy"), ["sph"])
+    def sph_number(key, positive=False):
+        return number(ctx, st, key, ["sph"], default_of(SPHSpec, key), positive=positive)
+
+    def sph_choice(key, choices):
+        return choice(ctx, st, key, choices, ["sph"], default_of(SPHSpec, key))
+
+    sph = SPHSpec(
+        alpha=sph_number("alpha"),
+        beta=sph_number("beta"),
+        h_factor=sph_number("h_factor", positive=True),
+        variable_h=flag(ctx, st, "variable_h", ["sph"], default_of(SPHSpec, "variable_h")),
+        h_max=sph_number("h_max", positive=True),
+        eta2=sph_number("eta2", positive=True),
+        skin=sph_number("skin", positive=True),
+        continuity=sph_choice("continuity", CONTINUITY_FORMS),
+        initial_density=sph_choice("initial_density", INITIAL_DENSITY),
+        energy=sph_choice("energy", ENERGY_FORMS),
+    )
+    if sph.h_max < 1.0:
+        raise ctx.error(["sph", "h_max"], f"= {sph.h_max}: the cap on h/h0 must be >= 1")
+    if sph.alpha < 0 or sph.beta < 0:
+        raise ctx.error(["sph"], "alpha and beta must be >= 0")
+    if not 0.8 <= sph.h_factor <= 4.0:
+        raise ctx.error(["sph", "h_factor"], f"= {sph.h_factor}: use 0.8 <= h/dx <= 4")
+    ot = deck.get("output", {})
+    check_keys(ctx, ot, ("times", "every"), ["output"])
+    times: list[float] = []
+    if not isinstance(ot.get("times", []), list):
+        raise ctx.error(["output", "times"], "expected a list of times with units")
+    for j, item in enumerate(ot.get("times", [])):
+        try:
+            times.append(parse_quantity(item, "time"))
+        except UnitError as exc:
+            raise ctx.error(["output", "times"], f"item {j}: {exc}") from None
+    if "every" in ot:
+        every = quantity(ctx, ot, "every", "time", ["output"], positive=True)
+        k = 1
+        while k * every < time.end * (1 - 1e-12):
+            times.append(k * every)
+            k += 1
+    for t in times:
+        if not 0 <= t <= time.end:
+            raise ctx.error(["output", "times"], f"output time {t} us is outside the run "
+                            f"[0, {time.end}] us")
+    times.append(time.end)
+    output = OutputSpec(times=tuple(sorted(set(round(t, 12) for t in times))))
+
+    mt = deck.get("materials")
+    if not isinstance(mt, dict) or not mt:
+        raise ctx.error(["materials"], "missing: define at least one material")
+    mats: dict[str, Material] = {}
+    for mname, table in mt.items():
+        if not isinstance(table, dict):
+            raise ctx.error(["materials", mname], "expected a table")
+        merged = dict(table)
+        if "from" in table:
+            try:
+                base = materials_pkg.load_table(str(table["from"]))
+            except DeckError as exc:
+                raise ctx.error(["materials", mname, "from"], str(exc)) from None
+            merged = _deep_merge(base, {k: v for k, v in table.items() if k != "from"})
+        mats[mname] = materials_pkg.from_table(mname, merged, ctx, ["materials", mname])
+
+    regs = deck.get("regions")
+    if not isinstance(regs, list) or not regs:
+        raise ctx.error(["regions"], "missing: at least one [[regions]] table")
+    regions = [_region(ctx, r, j, mats, xr, yr, dx) for j, r in enumerate(regs)]
+    for j, reg in enumerate(regions):
+        pts, sp = geometry.region_lattice(reg, xr[0], yr[0], dx)
+        if len(pts) == 0:
+            raise ctx.error(["regions", str(j)], f"region '{reg.name}' holds no particle at "
+                            f"spacing {sp:g} mm (its area is "
+                            f"{geometry.shape_area(reg):.4g} mm^2): enlarge it or refine "
+                            "the resolution")
+    hit = geometry.first_overlap(regions, xr[0], yr[0], dx)
+    if hit is not None:
+        a, b, count, pt = hit
+        raise ctx.error(["regions", str(a)], f"region '{regions[a].name}' (regions.{a}) "
+                        f"overlaps region '{regions[b].name}' (regions.{b}): both claim "
+                        f"{count} lattice point(s), e.g. ({pt[0]:.6g}, {pt[1]:.6g}) mm; "
+                        "every lattice point must belong to one region")
+
+    dets = []
+    dlist = deck.get("detonators", [])
+    if not isinstance(dlist, list):
+        raise ctx.error(["detonators"], "expected a list of [[detonators]] tables")
+    for j, d in enumerate(dlist):
+        path = ["detonators", str(j)]
+        check_keys(ctx, d, ("type", "time", "point", "normal", "end"), path)
+        dtype = choice(ctx, d, "type", DETONATOR_TYPES, path)
+        point = pair(ctx, d, "point", "length", path)
+        normal = pair(ctx, d, "normal", None, path, default_of(Detonator, "normal"))
+        nn = math.hypot(*normal)
+        if dtype == "plane" and nn == 0:
+            raise ctx.error(path + ["normal"], "the normal must be non-zero")
+        end = pair(ctx, d, "end", "length", path, None)
+        if dtype == "line" and end is None:
+            raise ctx.error(path + ["end"], "a line detonator needs end = [x, y]")
+        det = Detonator(type=dtype, time=quantity(ctx, d, "time", "time", path,
+                                                  default_of(Detonator, "time")),
+                        point=point, normal=(normal[0] / nn, normal[1] / nn), end=end)
+        if det.time < 0 or det.time > time.end:
+            raise ctx.error(path + ["time"], f"detonation time {det.time} us is outside the "
+                            f"run [0, {time.end}] us")
+        he_regions = [r for r in regions if mats[r.material].is_explosive
+                      and mats[r.material].burn.programmed]
+        if not he_regions:
+            raise ctx.error(path, "a detonator needs a region of an explosive with programmed "
+                            "burn")
+        if dtype != "plane":
+            px, py = point
+            # in the shape, or within dx of it (a detonator on the explosive's surface)
+            ring = np.array([(px + a * dx, py + b * dx) for a in (-1, 0, 1) for b in (-1, 0, 1)])
+            inside = any(r.x[0] - dx <= px <= r.x[1] + dx and r.y[0] - dx <= py <= r.y[1] + dx
+                         and geometry.contains(r, ring, -1e-9 * dx).any() for r in he_regions)
+            if not inside:
+                raise ctx.error(path + ["point"], f"detonator point {point} mm is not in or "
+                                "on an explosive region")
+        dets.append(det)
+    if not dets:
+        used = {r.material for r in regions}
+        if any(mats[m].is_explosive and mats[m].burn.programmed for m in used):
+            raise ctx.error(["detonators"], "the deck has an explosive with programmed burn "
+                            "but no detonator")
+
+    bt = deck.get("burn", {})
+    check_keys(ctx, bt, ("lighting", "fmm_refine"), ["burn"])
+    lighting = LightingSpec(
+        method=choice(ctx, bt, "lighting", LIGHTING_METHODS, ["burn"],
+                      default_of(LightingSpec, "method")),
+        refine=number(ctx, bt, "fmm_refine", ["burn"], default_of(LightingSpec, "refine"),
+                      positive=True, integer=True))
+    if lighting.refine % 2 == 0:
+        raise ctx.error(["burn", "fmm_refine"], f"= {lighting.refine}: must be odd (the "
+                        "fast-marching nodes then include the particle positions)")
+
+    return Problem(name=name, title=str(pt.get("title", name)), time=time, domain=domain,
+                   boundary=boundary, sph=sph, output=output, materials=mats, regions=regions,
+                   detonators=dets, deck=deck, source=source, lighting=lighting)
+
+
+REGION_KEYS = {
+    "rectangle": ("x", "y"),
+    "polygon": ("vertices",),
+    "disc": ("centre", "r_outer", "r_inner", "angles"),
+    "annulus": ("centre", "r_outer", "r_inner", "angles"),
+}
+
+
+def _region(ctx, r, j, mats, xr, yr, dx) -> Region:
+    """One [[regions]] table -> Region, its shape checked (docs/method.md §7 layouts)."""
+    path = ["regions", str(j)]
+    if not isinstance(r, dict):
+        raise ctx.error(path, f"expected a table, got {r!r}")
+    shape = choice(ctx, r, "shape", SHAPES, path, default_of(Region, "shape"))
+    common = ("name", "shape", "material", "velocity", "density", "energy", "spacing")
+    allowed = common + REGION_KEYS[shape]
+    for k in r:
+        if k not in allowed and any(k in keys for keys in REGION_KEYS.values()):
+            raise ctx.error(path + [k], f"'{k}' does not apply to shape = \"{shape}\" "
+                            f"(its keys: {', '.join(REGION_KEYS[shape])})")
+    check_keys(ctx, r, allowed, path)
+    mat = choice(ctx, r, "material", tuple(mats), path)
+    extra: dict[str, Any] = {}
+    if shape == "rectangle":
+        rx = interval(ctx, r, "x", path, xr)
+        ry = interval(ctx, r, "y", path, yr)
+    elif shape == "polygon":
+        vs = r.get("vertices")
+        if not isinstance(vs, list):
+            raise ctx.error(path + ["vertices"], "missing: a list of at least 3 vertices "
+                            "[x, y] with units, e.g. [[\"0 mm\", \"0 mm\"], ...]")
+        if len(vs) < 3:
+            raise ctx.error(path + ["vertices"], f"{len(vs)} vertices: a polygon needs at "
+                            "least 3")
+        verts = []
+        for k, item in enumerate(vs):
+            try:
+                verts.append(pair(ctx, {"vertex": item}, "vertex", "length", path))
+            except DeckError as exc:
+                raise ctx.error(path + ["vertices"], f"vertex {k}: "
+                                f"{str(exc).split('] ', 1)[-1]}") from None
+        defect = geometry.polygon_defect(verts)
+        if defect:
+            raise ctx.error(path + ["vertices"], f"{defect}; expected the vertices of a simple "
+                            "polygon in order around it")
+        v = np.asarray(verts)
+        rx = (float(v[:, 0].min()), float(v[:, 0].max()))
+        ry = (float(v[:, 1].min()), float(v[:, 1].max()))
+        extra["vertices"] = tuple(verts)
+    else:
+        centre = pair(ctx, r, "centre", "length", path)
+        r_outer = quantity(ctx, r, "r_outer", "length", path, positive=True)
+        if shape == "annulus":
+            r_inner = quantity(ctx, r, "r_inner", "length", path, positive=True)
+        else:
+            r_inner = quantity(ctx, r, "r_inner", "length", path, default_of(Region, "r_inner"))
+            if r_inner < 0:
+                raise ctx.error(path + ["r_inner"], f"= {r['r_inner']!r}: must be >= 0")
+        if not r_inner < r_outer:
+            raise ctx.error(path + ["r_inner"], f"r_inner = {r_inner:g} mm >= r_outer = "
+                            f"{r_outer:g} mm: expected r_inner < r_outer")
+        angles = pair(ctx, r, "angles", "angle", path, default_of(Region, "angles"))
+        if not angles[0] < angles[1] <= angles[0] + 360.0:
+            raise ctx.error(path + ["angles"], f"= {r['angles']!r}: expected [a0, a1] with "
+                            "a0 < a1 <= a0 + 360 deg (counter-clockwise from +x)")
+        rx, ry = geometry.sector_bbox(centre, r_inner, r_outer, angles)
+        extra.update(centre=centre, r_inner=r_inner, r_outer=r_outer, angles=angles)
+    tol = 1e-9 * dx
+    if rx[0] < xr[0] - tol or rx[1] > xr[1] + tol or ry[0] < yr[0] - tol or \
+            ry[1] > yr[1] + tol:
+        raise ctx.error(path, f"region {rx} x {ry} mm extends outside the domain "
+                        f"{xr} x {yr} mm")
+    return Region(
+        name=str(r.get("name", f"region{j}")), material=mat, x=rx, y=ry, shape=shape,
+        velocity=pair(ctx, r, "velocity", "velocity", path, default_of(Region, "velocity")),
+        density=quantity(ctx, r, "density", "density", path, None, positive=True),
+        energy=quantity(ctx, r, "energy", "specific_energy", path,
+                        default_of(Region, "energy")),
+        spacing=quantity(ctx, r, "spacing", "length", path, None, positive=True),
+        **extra)

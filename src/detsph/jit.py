@@ -1,0 +1,110 @@
+"""The one Numba policy of detsph: every compiled function is made with :func:`njit` from here.
+
+Numba's on-disk cache checks only the source file of the function it caches.  A kernel that
+inlines a callee from another file (``hydro.classic.rates`` inlines ``hydro.viscosity.monaghan``
+and the kernel functions; ``eos.update_state`` inlines every EOS) would silently run the old
+callee after that file is edited.  detsph therefore keys its cache directory by a digest of
+the text of every source file that holds a compiled function: any edit to any kernel file gives
+a fresh directory and everything is compiled again, so a stale callee can never run.
+
+The switch, read once at import (environment variables):
+
+- ``DETSPH_NUMBA_CACHE=0`` compiles in memory only (no cache at all);
+- ``DETSPH_CACHE_DIR`` is the base folder of the cache (default ``$XDG_CACHE_HOME/detsph`` or
+  ``~/.cache/detsph``); the cache then lives in ``<base>/numba-<digest>``.
+
+Old ``numba-*`` folders of earlier source versions can be deleted at any time.  Only detsph's
+own functions use this location; other Numba code in the process keeps Numba's default.
+Should the Numba internals that locate a cache change, caching is switched off rather than
+risk a stale cache (:data:`CACHE` says which is in force).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+from pathlib import Path
+
+import numba
+from numba import prange
+
+__all__ = ["CACHE", "CACHE_DIR", "njit", "prange", "source_digest"]
+
+PACKAGE = Path(__file__).resolve().parent
+
+
+def source_digest() -> str:
+    """SHA-256 (first 16 hex digits) over the path and text of every detsph source file that
+    holds a compiled function (a file that uses ``njit``)."""
+    h = hashlib.sha256()
+    for path in sorted(PACKAGE.rglob("*.py")):
+        text = path.read_bytes()
+        if b"njit" in text:
+            h.update(str(path.relative_to(PACKAGE)).encode())
+            h.update(text)
+    return h.hexdigest()[:16]
+
+
+def _base() -> Path:
+    if os.environ.get("DETSPH_CACHE_DIR"):
+        return Path(os.environ["DETSPH_CACHE_DIR"])
+    xdg = os.environ.get("XDG_CACHE_HOME")
+    return (Path(xdg) if xdg else Path.home() / ".cache") / "detsph"
+
+
+def _install_locator(cache_dir: Path) -> bool:
+    """Register a cache locator that sends detsph's functions (only) to ``cache_dir``."""
+    try:
+        from numba.core import caching
+    except ImportError:  # pragma: no cover - numba without the caching module
+        return False
+    base = getattr(caching, "UserProvidedCacheLocator", None) or \
+        getattr(caching, "_UserProvidedCacheLocator", None)
+    impl = getattr(caching, "CacheImpl", None) or getattr(caching, "_CacheImpl", None)
+    if base is None or impl is None or not hasattr(impl, "_locator_classes"):
+        return False
+
+    class DetsphCacheLocator(base):
+        """Numba cache locator for detsph's source files, in the digest-keyed folder."""
+
+        def __init__(self, py_func, py_file):
+            self._py_file = py_file
+            self._lineno = py_func.__code__.co_firstlineno
+            self._cache_path = str(cache_dir / Path(py_file).resolve().relative_to(PACKAGE)
+                                   .parent)
+
+        @classmethod
+        def from_function(cls, py_func, py_file):
+            try:
+                Path(py_file).resolve().relative_to(PACKAGE)
+            except ValueError:
+                return None
+            self = cls(py_func, py_file)
+            try:
+                self.ensure_cache_path()
+            except OSError:
+                return None
+            return self
+
+    if not any(c.__name__ == "DetsphCacheLocator" for c in impl._locator_classes):
+        impl._locator_classes.insert(0, DetsphCacheLocator)
+    return True
+
+
+CACHE_DIR: Path | None = None
+CACHE = os.environ.get("DETSPH_NUMBA_CACHE", "1").strip().lower() not in ("0", "false", "no",
+                                                                         "off")
+if CACHE:
+    CACHE_DIR = _base() / f"numba-{source_digest()}"
+    CACHE = _install_locator(CACHE_DIR)
+    if not CACHE:
+        CACHE_DIR = None
+
+
+def njit(*args, parallel: bool = False, inline: str = "never"):
+    """``numba.njit`` under detsph's cache policy: ``@njit``, ``@njit(parallel=True)``,
+    ``@njit(inline="always")`` for small scalar callees; or ``njit(f)`` on a function."""
+    opts = {"cache": CACHE, "parallel": parallel, "inline": inline}
+    if args and callable(args[0]):
+        return numba.njit(**opts)(args[0])
+    return numba.njit(**opts)

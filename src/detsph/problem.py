@@ -1,0 +1,211 @@
+"""The validated problem as frozen records, and the one home of every deck default.
+
+``detsph.deck`` reads a TOML deck into these records; the engine (geometry, boundaries, burn,
+solver) reads only these records and never the deck loader.  Every default value of a deck key
+is the default of its field here; the loader takes it from the field (``default_of``), so a
+default is written once.  Units are detsph's internal ones (docs/method.md §1): mm, us,
+g/cm^3, km/s, GPa, kJ/g.
+"""
+
+from __future__ import annotations
+
+from dataclasses import MISSING, dataclass, field, fields
+from typing import Any
+
+BOUNDARY_TYPES = ("wall", "symmetry", "free", "periodic")
+SIDES = ("left", "right", "bottom", "top")
+DETONATOR_TYPES = ("plane", "line", "point")
+LIGHTING_METHODS = ("huygens", "straight")
+SHAPES = ("rectangle", "polygon", "disc", "annulus")
+CONTINUITY_FORMS = ("paper", "volume")
+ENERGY_FORMS = ("paper", "pdv")
+INITIAL_DENSITY = ("deck", "smoothed")
+
+
+def default_of(record: type, name: str) -> Any:
+    """The default value of field ``name`` of a record class (its one definition)."""
+    for f in fields(record):
+        if f.name == name:
+            if f.default is not MISSING:
+                return f.default
+            if f.default_factory is not MISSING:
+                return f.default_factory()
+            raise KeyError(f"{record.__name__}.{name} has no default")
+    raise KeyError(f"{record.__name__} has no field {name!r}")
+
+
+@dataclass(frozen=True)
+class TimeSpec:
+    """[time]: end time (us), CFL number, force-limit factor (docs/method.md §2)."""
+
+    end: float
+    cfl: float = 0.3
+    force_factor: float = 0.25
+
+
+@dataclass(frozen=True)
+class Domain:
+    """The rectangle x = [x0, x1], y = [y0, y1] (mm) and the lattice spacing dx (mm)."""
+
+    x: tuple[float, float]
+    y: tuple[float, float]
+    dx: float
+
+    @property
+    def lengths(self) -> tuple[float, float]:
+        return self.x[1] - self.x[0], self.y[1] - self.y[0]
+
+
+@dataclass(frozen=True)
+class Region:
+    """One region of the deck.  ``x``, ``y`` are the rectangle's sides or, for the other shapes,
+    their bounding box; ``vertices`` (polygon), ``centre``, ``r_inner``, ``r_outer`` and
+    ``angles`` (degrees; disc and annulus sectors) describe the other shapes."""
+
+    name: str
+    material: str
+    x: tuple[float, float]
+    y: tuple[float, float]
+    velocity: tuple[float, float] = (0.0, 0.0)
+    density: float | None = None
+    energy: float = 0.0
+    shape: str = "rectangle"
+    spacing: float | None = None
+    vertices: tuple[tuple[float, float], ...] | None = None
+    centre: tuple[float, float] | None = None
+    r_inner: float = 0.0
+    r_outer: float | None = None
+    angles: tuple[float, float] = (0.0, 360.0)
+
+
+@dataclass(frozen=True)
+class Detonator:
+    """A detonator of programmed burn (docs/method.md §3): ``plane`` (``point`` on the
+    plane, unit ``normal``), ``line`` (segment ``point`` to ``end``) or ``point``; lit at
+    ``time`` (us)."""
+
+    type: str
+    time: float = 0.0
+    point: tuple[float, float] = (0.0, 0.0)
+    normal: tuple[float, float] = (1.0, 0.0)
+    end: tuple[float, float] | None = None
+
+
+@dataclass(frozen=True)
+class Boundaries:
+    """[boundary]: each side is "wall", "symmetry", "free" or "periodic"."""
+
+    left: str = "free"
+    right: str = "free"
+    bottom: str = "free"
+    top: str = "free"
+
+    def side(self, name: str) -> str:
+        return getattr(self, name)
+
+
+@dataclass(frozen=True)
+class SPHSpec:
+    """[sph]: Monaghan viscosity alpha, beta and eta^2 (times h^2); h = h_factor dx; the
+    variable-h rule and its cap h_max (times h0); the Verlet skin (times h0); the options
+    beyond the paper (docs/method.md §2)."""
+
+    alpha: float = 1.0
+    beta: float = 1.0
+    h_factor: float = 1.33
+    variable_h: bool = False
+    h_max: float = 3.0
+    eta2: float = 0.01
+    skin: float = 0.3
+    continuity: str = "paper"
+    initial_density: str = "deck"
+    energy: str = "paper"
+
+
+@dataclass(frozen=True)
+class LightingSpec:
+    """[burn]: how programmed-burn lighting times are found (docs/method.md §3):
+    ``huygens`` (shortest paths inside the explosives, fast marching on a grid of spacing
+    dx / refine) or ``straight`` (straight-line distance, exact only with line of sight)."""
+
+    method: str = "huygens"
+    refine: int = 3
+
+
+@dataclass(frozen=True)
+class OutputSpec:
+    """[output]: the snapshot times (us), sorted, the end time included."""
+
+    times: tuple[float, ...] = ()
+
+
+@dataclass(frozen=True)
+class BurnSpec:
+    """A burn model (docs/method.md §3, 4): ``programmed`` needs the detonation speed
+    D (km/s); every model has the heat of reaction Q (kJ/g) released into e; a kinetics model
+    (``ignition-growth``, ``mk``) carries its constants in ``params`` (internal units)."""
+
+    model: str
+    D: float
+    Q: float
+    params: dict = field(default_factory=dict)
+
+    @property
+    def programmed(self) -> bool:
+        return self.model == "programmed"
+
+
+@dataclass(frozen=True)
+class Material:
+    """One material: reference density, EOS (name + parameters in internal units), tension
+    floor pmin, optional burn; a reacting explosive (``eos = "mixture"``) has its two phases.
+    ``table`` is the material written in full as TOML (what a run's deck.toml records)."""
+
+    name: str
+    rho0: float
+    eos: str
+    params: dict[str, float]
+    pmin: float = 0.0
+    burn: BurnSpec | None = None
+    reactant: Material | None = None
+    products: Material | None = None
+    description: str = ""
+    source: str = ""
+    table: dict = field(default_factory=dict, repr=False, compare=False)
+
+    @property
+    def is_explosive(self) -> bool:
+        return self.burn is not None
+
+
+@dataclass(frozen=True)
+class Problem:
+    """A validated problem, ready to build particles from.  ``deck`` is the deck as read
+    (overrides applied); ``source`` the file it came from."""
+
+    name: str
+    title: str
+    time: TimeSpec
+    domain: Domain
+    boundary: Boundaries
+    sph: SPHSpec
+    output: OutputSpec
+    materials: dict[str, Material]
+    regions: list[Region]
+    detonators: list[Detonator]
+    deck: dict = field(repr=False, compare=False)
+    source: str = "<deck>"
+    lighting: LightingSpec = field(default_factory=LightingSpec)
+
+    def resolved_deck(self) -> dict:
+        """The deck as run: overrides applied and every material written out in full (a
+        reacting explosive's phases and burn model included), so that this deck alone
+        reproduces the run.  It is what a run's ``deck.toml`` holds."""
+        deck = dict(self.deck)
+        deck["materials"] = {name: dict(m.table) for name, m in self.materials.items()}
+        return deck
+
+    @property
+    def material_names(self) -> list[str]:
+        """Material names in deck order: the index is the particles' material id."""
+        return list(self.materials)

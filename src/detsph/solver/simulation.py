@@ -1,0 +1,343 @@
+"""The time loop: burn, step, output cadence, checkpoints, signals, progress line, manifest.
+
+``Simulation(problem).run(out_dir)`` advances the problem to ``time.end``, shortening the step to
+land exactly on every output time, and writes (contract of ``detsph.io``)
+
+    out_dir/deck.toml          the resolved deck (overrides applied, materials written in full)
+    out_dir/manifest.json      version, particle count, steps, wall time, throughput, energy error
+    out_dir/snapshots/*.h5     one HDF5 file per output time (and t = 0), atomically written
+    out_dir/snapshots.xdmf     the ParaView index
+    out_dir/checkpoint.h5      the full state at a step boundary, every ``checkpoint_every``
+                               wall-clock seconds and at the end (``checkpoint.prev.h5`` keeps
+                               the one before); ``run(..., restart=True)`` continues from it and
+                               reproduces the continuous run bit for bit
+    out_dir/diagnostic.h5      on an instability: the offending particles and their neighbours
+
+SIGINT and SIGTERM end the run at the next step boundary with a checkpoint and
+:class:`RunInterrupted`.  The progress line shows step, t, dt (and its limiter), ETA,
+particle-updates per second and the relative total-energy error, with
+total energy = kinetic + internal - released chemical.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import signal
+import sys
+import threading
+import time as wallclock
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numba
+import numpy as np
+import tomli_w
+from tqdm import tqdm
+
+from ..burn.lighting import lighting_times
+from ..errors import InstabilityError
+from ..geometry import build_particles
+from ..io import (
+    SnapshotWriter,
+    read_checkpoint,
+    write_checkpoint,
+    write_fields_file,
+    write_manifest,
+    write_text_atomic,
+)
+from ..particles import CHECKPOINT_FIELDS, Particles
+from ..problem import Problem
+from ..version import __version__
+from .balance import EnergyBalance
+from .stepper import Stepper
+from .tables import MaterialTables
+
+#: smallest time step, as a fraction of the end time, before the run is declared collapsed
+DT_FLOOR = 1e-10
+#: specific energy (kJ/g) below which a particle is declared unstable
+ENERGY_FLOOR = -1.0
+
+
+class RunInterrupted(RuntimeError):
+    """The run was stopped by a signal after writing a checkpoint."""
+
+    def __init__(self, signum: int, t: float, step: int):
+        self.signum = signum
+        super().__init__(f"stopped by signal {signal.Signals(signum).name} at step {step}, "
+                         f"t = {t:.6g} us; a checkpoint was written: continue with --restart")
+
+
+@dataclass
+class RunResult:
+    """Summary of a finished run (also written to the manifest)."""
+
+    steps: int
+    t: float
+    wall_s: float
+    particles: int
+    energy_error: float
+    updates_per_s: float
+    out_dir: Path | None
+    manifest: dict = field(default_factory=dict)
+
+
+class Simulation:
+    """A problem's particles and stepper; ``run`` drives them to the end time."""
+
+    def __init__(self, problem: Problem, particles: Particles | None = None):
+        """Build the problem's particles (or take ``particles`` made by
+        ``geometry.build_particles(problem)`` and then modified, e.g. a random velocity field)."""
+        self.problem = problem
+        if particles is None:
+            particles = build_particles(problem)
+        self.particles = particles
+        self.material_names = problem.material_names
+        self.tables = MaterialTables.pack(problem.materials)
+        p = self.particles
+        dom, bnd = problem.domain, problem.boundary
+        p.t_light[:] = lighting_times(
+            problem.lighting, p.x, self.tables.speed[p.material], problem.detonators,
+            spacing=p.h0 / problem.sph.h_factor, dx=dom.dx, box=(dom.x, dom.y),
+            periodic=(bnd.left == "periodic", bnd.bottom == "periodic"))
+        self.stepper = Stepper(problem, p, self.tables)
+        if problem.sph.initial_density == "smoothed":
+            self.stepper.smooth_initial_density()
+        self.t = 0.0
+        self.step_count = 0
+        self.balance = EnergyBalance.start(*self.stepper.energy())
+        self.n_snapshots = 0
+        self.wall_before = 0.0  # wall time of earlier legs of a restarted run
+        self.limiter = self.stepper.limiter
+        self._stop: int | None = None
+
+    # ------------------------------------------------------------------ physics
+    @property
+    def released(self) -> float:
+        """Chemical energy released so far."""
+        return self.balance.released
+
+    def total_energy(self) -> float:
+        """Kinetic + internal - released chemical energy (conserved)."""
+        return self.balance.total(*self.stepper.energy())
+
+    def energy_error(self) -> float:
+        """Relative total-energy error (``solver.balance``)."""
+        return self.balance.error(*self.stepper.energy())
+
+    def advance(self, t_target: float) -> float:
+        """One step (``Stepper.step``: its stages) not beyond t_target; returns dt."""
+        res = self.stepper.step(self.t, t_target - self.t)
+        for dq in res.releases:
+            self.balance.add(dq)
+        dt = res.dt
+        self.limiter = res.limiter
+        self.step_count += 1
+        self.t = t_target if abs(t_target - self.t - dt) <= 1e-12 * max(t_target, 1.0) \
+            else self.t + dt
+        self._check(dt)
+        return dt
+
+    # ------------------------------------------------------------------ instability
+    def _check(self, dt: float) -> None:
+        st, p, dom, bnd = self.stepper, self.particles, self.problem.domain, self.problem.boundary
+        bad = st.bad_particles(ENERGY_FLOOR)
+        if bad.size:
+            i = bad[0]
+            self._unstable(bad[:20].tolist(), f"{bad.size} particle(s) with a non-finite or "
+                           f"non-positive density or an energy below {ENERGY_FLOOR} kJ/g, e.g. "
+                           f"rho = {p.rho[i]:.4g} g/cm3, e = {p.e[i]:.4g} kJ/g")
+        margin = float(p.h0.max())
+        out = np.zeros(p.n, bool)
+        for axis, (lo, hi), (s_lo, s_hi) in ((0, dom.x, ("left", "right")),
+                                             (1, dom.y, ("bottom", "top"))):
+            if bnd.side(s_lo) in ("wall", "symmetry"):
+                out |= p.x[:, axis] < lo - margin
+            if bnd.side(s_hi) in ("wall", "symmetry"):
+                out |= p.x[:, axis] > hi + margin
+        if out.any():
+            self._unstable(np.nonzero(out)[0][:20].tolist(),
+                           "particles crossed a rigid wall or symmetry plane")
+        if dt < DT_FLOOR * self.problem.time.end and self.t < self.problem.time.end:
+            self._unstable([st.slowest()], f"the time step collapsed to {dt:.3g} us "
+                           f"(limiter {self.limiter})")
+
+    def _unstable(self, idx: list[int], what: str) -> None:
+        p = self.particles
+        i = idx[0]
+        self._diagnostic_ids = idx
+        raise InstabilityError(
+            f"step {self.step_count}, t = {self.t:.6g} us: {what}: particle id {p.id[i]} "
+            f"(material '{self.material_names[p.material[i]]}') at x = ({p.x[i, 0]:.6g}, "
+            f"{p.x[i, 1]:.6g}) mm" + (f" and {len(idx) - 1} more" if len(idx) > 1 else "")
+            + "; reduce time.cfl or raise sph.alpha/beta")
+
+    def _write_diagnostic(self, out: Path) -> Path:
+        """The offending particles and their neighbours, in snapshot format."""
+        st, p = self.stepper, self.particles
+        sel = set()
+        for i in getattr(self, "_diagnostic_ids", []):
+            sel.add(int(i))
+            sel.update(st.neighbours(int(i)))
+        idx = np.array(sorted(sel), dtype=np.int64)
+        allf = p.output_fields()
+        order = np.argsort(p.id, kind="stable")
+        pos = np.searchsorted(p.id[order], p.id[idx])
+        sub = {k: v[pos] for k, v in allf.items()}
+        return write_fields_file(out / "diagnostic.h5", self.t, self.step_count,
+                                 self.material_names, sub)
+
+    # ------------------------------------------------------------------ checkpoints
+    def checkpoint_state(self) -> tuple[dict, dict]:
+        """Everything a restart needs: the checkpoint fields of ``particles.FIELDS``, the
+        stepper's state, the clock, the energy balance and the counters."""
+        p = self.particles
+        arrays = {f"p/{k}": v for k, v in p.arrays(CHECKPOINT_FIELDS).items()}
+        st_arrays, st_attrs = self.stepper.checkpoint()
+        arrays.update(st_arrays)
+        b = self.balance
+        attrs = {"t": self.t, "step": self.step_count, "released": b.released, "e0": b.e0,
+                 "e_scale": b.e_scale, "snapshots": self.n_snapshots,
+                 "problem": self.problem.name, "particles": p.n, **st_attrs}
+        return arrays, attrs
+
+    def restore(self, arrays: dict, attrs: dict) -> None:
+        """Continue from a checkpoint of the same problem (state, counters, neighbour list)."""
+        p, st = self.particles, self.stepper
+        if attrs["particles"] != p.n or attrs["problem"] != self.problem.name:
+            raise ValueError(f"the checkpoint is of problem '{attrs['problem']}' with "
+                             f"{attrs['particles']} particles, not '{self.problem.name}' with "
+                             f"{p.n}: was the deck changed?")
+        for k in CHECKPOINT_FIELDS:
+            setattr(p, k, np.ascontiguousarray(arrays[f"p/{k}"]))
+        self.t, self.step_count = float(attrs["t"]), int(attrs["step"])
+        self.balance = EnergyBalance(e0=attrs["e0"], e_scale=attrs["e_scale"],
+                                     released=attrs["released"])
+        self.n_snapshots = int(attrs["snapshots"])
+        st.restore(arrays, attrs)
+
+    # ------------------------------------------------------------------ the loop
+    def run(self, out_dir: str | Path | None = None, progress: bool = True,
+            overwrite: bool = False, restart: bool = False,
+            checkpoint_every: float = 600.0, stop_when=None, monitor=None) -> RunResult:
+        """Run to the end time, writing outputs to out_dir (None: keep in memory only).
+
+        ``restart`` continues the run in out_dir from its last checkpoint; ``overwrite``
+        replaces earlier output in out_dir; ``checkpoint_every`` is in wall-clock seconds;
+        ``stop_when(sim) -> bool``, asked at every output time, ends the run early (status
+        "stopped early") once it has seen what it needs; ``monitor(sim)``, called after every
+        step, records what a study needs between outputs (front positions, burned mass).
+        """
+        prob = self.problem
+        writer = None
+        out = Path(out_dir) if out_dir is not None else None
+        man = {
+            "detsph_version": __version__, "problem": prob.name, "title": prob.title,
+            "deck": prob.source, "particles": self.particles.n,
+            "particles_per_material": {m: int(np.sum(self.particles.material == k))
+                                       for k, m in enumerate(self.material_names)},
+            "materials": self.material_names, "numba_threads": numba.get_num_threads(),
+            "status": "running",
+        }
+        if restart:
+            if out is None:
+                raise ValueError("restart needs the run directory")
+            arrays, attrs = read_checkpoint(out)
+            self.restore(arrays, attrs)
+            self.wall_before = float(attrs.get("wall_s", 0.0))
+            writer = SnapshotWriter.resume(out, self.material_names, self.n_snapshots)
+            man["restarted_from_step"] = self.step_count
+        elif out is not None:
+            out.mkdir(parents=True, exist_ok=True)
+            writer = SnapshotWriter(out, self.material_names, overwrite=overwrite)
+            write_text_atomic(out / "deck.toml", tomli_w.dumps(prob.resolved_deck()))
+            write_manifest(out, man)
+            self._snapshot(writer)
+        outs = [t for t in prob.output.times if t > self.t + 1e-12]
+        start = wallclock.perf_counter()
+        last_ckpt = start
+        steps0 = self.step_count
+        bar = tqdm(total=prob.time.end, initial=self.t, unit="us", disable=not progress,
+                   file=sys.stderr, mininterval=1.0, bar_format="{l_bar}{bar:20}| {n:.4g}/"
+                   "{total:.4g} us [{elapsed}<{remaining}] {postfix}")
+        status = "finished"
+        try:
+            with self._signals():
+                for t_out in outs:
+                    while self.t < t_out:
+                        dt = self.advance(t_out)
+                        if monitor is not None:
+                            monitor(self)
+                        now = wallclock.perf_counter()
+                        if progress and self.step_count % 10 == 0:
+                            ups = self.particles.n * (self.step_count - steps0) / (now - start)
+                            bar.n = self.t
+                            bar.set_postfix_str(
+                                f"step {self.step_count} dt {dt:.3g} ({self.limiter}) "
+                                f"{ups:.3g} pu/s dE {self.energy_error():+.2e}", refresh=True)
+                        if self.t >= t_out and writer is not None:
+                            self._snapshot(writer)
+                        if out is not None and (now - last_ckpt >= checkpoint_every
+                                                or self._stop is not None):
+                            self._checkpoint_with_wall(out, now - start)
+                            last_ckpt = now
+                        if self._stop is not None:
+                            raise RunInterrupted(self._stop, self.t, self.step_count)
+                    if stop_when is not None and stop_when(self):
+                        status = "stopped early"
+                        break
+            if out is not None:
+                self._checkpoint_with_wall(out, wallclock.perf_counter() - start)
+        except RunInterrupted as exc:
+            status = f"interrupted: {exc}"
+            raise
+        except InstabilityError as exc:
+            status = f"unstable: {exc}"
+            if out is not None:
+                man["diagnostic"] = str(self._write_diagnostic(out))
+            raise
+        except BaseException as exc:
+            status = f"failed: {type(exc).__name__}: {exc}"
+            raise
+        finally:
+            bar.n = self.t
+            bar.close()
+            wall = wallclock.perf_counter() - start
+            ups = self.particles.n * (self.step_count - steps0) / max(wall, 1e-9)
+            man.update({
+                "status": status, "steps": self.step_count, "t_end": self.t,
+                "wall_s": self.wall_before + wall,
+                "particle_updates_per_s": ups, "energy_error": self.energy_error(),
+                "chemical_energy_released": self.released, **self.stepper.stats(),
+                "snapshots": self.n_snapshots,
+            })
+            if out is not None:
+                write_manifest(out, man)
+        return RunResult(steps=self.step_count, t=self.t, wall_s=self.wall_before + wall,
+                         particles=self.particles.n, energy_error=self.energy_error(),
+                         updates_per_s=ups, out_dir=out, manifest=man)
+
+    def _checkpoint_with_wall(self, out: Path, wall: float) -> None:
+        arrays, attrs = self.checkpoint_state()
+        attrs["wall_s"] = self.wall_before + wall
+        write_checkpoint(out, arrays, attrs)
+
+    @contextlib.contextmanager
+    def _signals(self):
+        """SIGINT/SIGTERM set a flag; the loop checkpoints and stops at the next step."""
+        if threading.current_thread() is not threading.main_thread():
+            yield
+            return
+
+        def handler(signum, frame):
+            self._stop = signum
+
+        old = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
+        try:
+            yield
+        finally:
+            for s, h in old.items():
+                signal.signal(s, h)
+
+    def _snapshot(self, writer: SnapshotWriter) -> None:
+        writer.write(self.t, self.step_count, self.particles.output_fields())
+        self.n_snapshots = writer.n_written

@@ -1,0 +1,494 @@
+"""One time step, in one place: the stepper and its stages (docs/architecture.md).
+
+A step from t to t + dt is made of **stages**, each with the same three verbs:
+
+- ``rates(t)``: contribute at time t (the hydro's rates of the state at t; programmed burn
+  lights every particle whose lighting time has come, an instant source at t);
+- ``dt_vote(t)``: the stage's limits on the step, ``{limiter name: dt}``;
+- ``finalize(t, dt)``: advance the stage over [t, t + dt] and return the chemical energy it
+  released in the step (the hydro integrates the SPH equations with the predictor-corrector;
+  the kinetics integrates W at the end-of-step density, operator split).
+
+:class:`Stepper` runs the stages in order (programmed burn, hydro, kinetics; only those the
+problem needs), takes the smallest vote together with the time left to the next output, and
+returns a :class:`StepResult`.  The time step (docs/method.md §2) is therefore
+
+    dt = min( cfl * min_i h_i / vsig_i,              CFL with the viscous signal speed
+              force_factor * min_i sqrt(h_i/|a_i|),  force limit                    (hydro)
+              dx / D_max   while HE remains unlit,   one particle layer lit a step  (programmed)
+              DW_STEP / max_i |dW_i/dt|,             burn limit                     (kinetics)
+              time to the next output )
+
+and ``StepResult.limiter`` says which one fired.  The stages share one :class:`State`: the
+particles, the packed material tables and the equation-of-state closure (smoothing length,
+then p, c from rho, e, W).  Another scheme, geometry (RZ) or backend (GPU) is another hydro
+stage class with the same verbs; ``make_stages`` picks it, the loop in ``solver.simulation``
+does not change.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import eos, neighbors
+from ..boundaries import GhostMap, refresh
+from ..burn import kinetics, programmed
+from ..hydro.classic import rates, shepard_density
+from ..jit import njit, prange
+from ..particles import Particles
+from ..problem import Problem
+from .tables import MaterialTables
+
+#: every limiter a step can report, in the order of the votes
+LIMITERS = ("cfl", "force", "output", "burn")
+
+
+# ----------------------------------------------------------------------------- kernels
+@njit(parallel=True)
+def smoothing_length(n, h, h0, rho_ref, rho, variable, h_max):
+    """h_i = h0_i min(h_max, max(1, (rho_ref_i / rho_i)^(1/2))) with variable h: it grows on
+    expansion only, never below h_factor dx (a shrinking h lets unburned HE collapse,
+    docs/method.md §3), and at most to h_max h0 (default 3, i.e. down to rho_ref/9):
+    beyond that the few particles of a rarefied tail would set the cell size of the whole
+    neighbour search."""
+    for i in prange(n):
+        if variable:
+            h[i] = h0[i] * min(h_max, max(1.0, math.sqrt(rho_ref[i] / rho[i])))
+        else:
+            h[i] = h0[i]
+
+
+RHO_TORN = 1e-4
+
+
+@njit(parallel=True)
+def advance(n, dt, x0, v0, rho0, e0, vx, dv, drho, de, x, v, rho, e, rho_ref):
+    """y = y0 + dt f: positions move with the velocity vx, the rest with their rates.
+
+    Density: where the linear update would take away more than half the density in one step
+    (a particle torn off a free surface), the continuity equation is integrated exactly as
+    d ln rho/dt = drho/rho over the step, rho0 exp(dt drho/rho0), which stays positive; the
+    two agree to O((dt drho/rho)^2) and every ordinary step keeps the linear update.  A torn
+    particle's density is kept above RHO_TORN = 1e-4 of its initial density ``rho_ref`` (it
+    is void by then: its pressure is zero in every EOS)."""
+    for i in prange(n):
+        for a in range(2):
+            x[i, a] = x0[i, a] + dt * vx[i, a]
+            v[i, a] = v0[i, a] + dt * dv[i, a]
+        d = dt * drho[i]
+        rho[i] = rho0[i] + d if d > -0.5 * rho0[i] else \
+            max(rho0[i] * math.exp(d / rho0[i]), RHO_TORN * rho_ref[i])
+        e[i] = e0[i] + dt * de[i]
+
+
+@njit(parallel=True)
+def step_limits(n, h, vsig, dv):
+    """(min h/vsig, min sqrt(h/|a|)) over the first n particles (inf when nothing limits)."""
+    cfl = np.inf
+    force = np.inf
+    for i in prange(n):
+        if vsig[i] > 0.0:
+            cfl = min(cfl, h[i] / vsig[i])
+        a = math.sqrt(dv[i, 0] ** 2 + dv[i, 1] ** 2)
+        if a > 0.0:
+            force = min(force, math.sqrt(h[i] / a))
+    return cfl, force
+
+
+@njit(parallel=True)
+def count_bad(n, x, rho, e, e_floor):
+    """Number of particles with a non-finite or non-positive density, a non-finite position
+    or energy, or an energy below e_floor."""
+    bad = 0
+    for i in prange(n):
+        ok = (math.isfinite(x[i, 0]) and math.isfinite(x[i, 1]) and math.isfinite(e[i])
+              and math.isfinite(rho[i]) and rho[i] > 0.0 and e[i] >= e_floor)
+        if not ok:
+            bad += 1
+    return bad
+
+
+# ----------------------------------------------------------------------------- shared state
+class State:
+    """What the stages share: the particles, the packed materials and the EOS closure."""
+
+    def __init__(self, problem: Problem, particles: Particles, tables: MaterialTables):
+        self.problem, self.p, self.tables = problem, particles, tables
+        self.variable_h, self.h_max = problem.sph.variable_h, problem.sph.h_max
+        self.eos_fails = 0
+
+    def update(self) -> None:
+        """Smoothing length, then p, c from (rho, e, W) by material."""
+        p, t = self.p, self.tables
+        smoothing_length(p.n, p.h, p.h0, p.rho_ref, p.rho, self.variable_h, self.h_max)
+        self.eos_fails += eos.update_state(p.n, p.material, t.eos_kind, t.eos_par, t.pmin,
+                                           p.rho, p.e, p.W, p.aux, p.p, p.c)
+
+
+class Stage:
+    """A part of the step (module docstring).  Subclasses override what they need; a stage
+    may also keep state across a restart (``checkpoint`` / ``restore``)."""
+
+    name = "stage"
+
+    def rates(self, t: float) -> None:
+        """Contribute at time t."""
+
+    def dt_vote(self, t: float) -> dict[str, float]:
+        """Limits on the step, {limiter: dt}."""
+        return {}
+
+    def finalize(self, t: float, dt: float) -> float:
+        """Advance over [t, t + dt]; return the chemical energy released."""
+        return 0.0
+
+    def checkpoint(self) -> tuple[dict[str, np.ndarray], dict]:
+        """(arrays, attributes) this stage needs to continue bit for bit."""
+        return {}, {}
+
+    def restore(self, arrays: dict, attrs: dict) -> None:
+        """Take back what ``checkpoint`` gave."""
+
+
+class Rates:
+    """Buffers of one rate evaluation."""
+
+    def __init__(self, n: int):
+        self.drho = np.zeros(n)
+        self.dv = np.zeros((n, 2))
+        self.de = np.zeros(n)
+        self.vsig = np.zeros(n)
+
+
+class ClassicHydro(Stage):
+    """The paper's SPH (docs/method.md §2; ``hydro.classic``) in planar 2D on the CPU:
+    ghosts for walls, symmetry and periodic sides (``boundaries``), a Verlet list with a skin
+    (``neighbors``), and the midpoint predictor-corrector
+
+        predictor  y*      = y^n + dt/2 f(y^n)
+        corrector  y^{n+1} = y^n + dt   f(y*)        (x^{n+1} = x^n + dt U*)
+
+    (second order, two rate evaluations a step)."""
+
+    name = "hydro"
+    #: the order of the rows of the ghost-filled scalar array ``sa``
+    RHO, PRHO2, C, H, MASS = range(5)
+
+    def __init__(self, state: State):
+        self.state = state
+        problem, p = state.problem, state.p
+        sph = problem.sph
+        self.alpha, self.beta, self.eta2 = sph.alpha, sph.beta, sph.eta2
+        self.volume_form = sph.continuity == "volume"
+        self.pdv_energy = sph.energy == "pdv"
+        self.skin = sph.skin * float(p.h0.max())
+        self.cfl, self.force_factor = problem.time.cfl, problem.time.force_factor
+        self.ghosts = GhostMap(problem.domain, problem.boundary)
+        n = p.n
+        self.f0, self.f1 = Rates(n), Rates(n)
+        self._y0 = (np.zeros((n, 2)), np.zeros((n, 2)), np.zeros(n), np.zeros(n))
+        self.rebuilds = 0
+        state.update()
+        self.rebuild(reorder=True)
+
+    # ------------------------------------------------------------------ neighbours
+    def rebuild(self, reorder: bool) -> None:
+        """New ghost map and Verlet list; with ``reorder`` also wrap periodic coordinates and
+        sort the particles by cell (only between steps, never inside one)."""
+        p = self.state.p
+        reach = 2.0 * float(p.h.max()) + self.skin
+        if reorder:
+            self.ghosts.wrap(p.x)
+            p.permute(neighbors.spatial_order(p.x, reach))
+        self.src, self.sign, self.off = self.ghosts.generate(p.x, reach)
+        total = p.n + self.src.shape[0]
+        self.xa = np.empty((total, 2))
+        self.va = np.empty((total, 2))
+        self.sa = np.empty((5, total))
+        self._fill()
+        self.offsets, self.nbr = neighbors.build(self.xa, self.sa[self.H], p.n, self.skin)
+        self.x_built, self.h_built = p.x.copy(), p.h.copy()
+        self.rebuilds += 1
+
+    def _stale(self) -> bool:
+        p = self.state.p
+        return neighbors.needs_rebuild(p.x, self.x_built, p.h, self.h_built, self.skin)
+
+    def _fill(self) -> None:
+        """Real and ghost positions, velocities and scalars (P/rho^2 derived here, from the
+        current p and rho, the one place it is computed)."""
+        p = self.state.p
+        n = p.n
+        self.xa[:n] = p.x
+        self.va[:n] = p.v
+        sa = self.sa
+        sa[self.RHO, :n] = p.rho
+        np.divide(p.p, p.rho * p.rho, out=sa[self.PRHO2, :n])
+        sa[self.C, :n] = p.c
+        sa[self.H, :n] = p.h
+        sa[self.MASS, :n] = p.mass
+        refresh(n, self.src, self.sign, self.off, self.xa, self.va, sa)
+
+    @property
+    def n_ghosts(self) -> int:
+        return int(self.src.shape[0])
+
+    def neighbours(self, i: int) -> set[int]:
+        """Indices of the real particles interacting with particle i (ghosts mapped back)."""
+        n = self.state.p.n
+        nb = self.nbr[self.offsets[i]:self.offsets[i + 1]]
+        return {int(self.src[j - n]) if j >= n else int(j) for j in nb}
+
+    def evaluate(self, f: Rates) -> Rates:
+        """Rates of the current state into the buffers f."""
+        self._fill()
+        s = self.sa
+        rates(self.state.p.n, self.xa, self.va, s[self.RHO], s[self.PRHO2], s[self.C],
+              s[self.H], s[self.MASS], self.offsets, self.nbr, self.alpha, self.beta,
+              self.eta2, self.volume_form, self.pdv_energy, f.drho, f.dv, f.de, f.vsig)
+        return f
+
+    def smooth_initial_density(self) -> None:
+        """Replace the deck densities by the Shepard-normalised SPH sum (``hydro.classic``);
+        the reference density of the variable-h rule follows."""
+        p = self.state.p
+        self._fill()
+        shepard_density(p.n, self.xa, self.sa[self.H], self.sa[self.MASS],
+                        self.sa[self.RHO].copy(), self.offsets, self.nbr, p.rho)
+        p.rho_ref[:] = p.rho
+        self.state.update()
+
+    # ------------------------------------------------------------------ the verbs
+    def rates(self, t: float) -> None:
+        if self._stale():
+            self.rebuild(reorder=True)
+        self.evaluate(self.f0)
+
+    def dt_vote(self, t: float) -> dict[str, float]:
+        p = self.state.p
+        cfl, force = step_limits(p.n, p.h, self.f0.vsig, self.f0.dv)
+        return {"cfl": self.cfl * cfl, "force": self.force_factor * force}
+
+    def finalize(self, t: float, dt: float) -> float:
+        p, f0 = self.state.p, self.f0
+        x0, v0, r0, e0 = self._y0
+        np.copyto(x0, p.x)
+        np.copyto(v0, p.v)
+        np.copyto(r0, p.rho)
+        np.copyto(e0, p.e)
+        advance(p.n, 0.5 * dt, x0, v0, r0, e0, v0, f0.dv, f0.drho, f0.de, p.x, p.v, p.rho, p.e,
+                p.rho_ref)
+        self.state.update()
+        if self._stale():
+            self.rebuild(reorder=False)
+        f1 = self.evaluate(self.f1)
+        vhalf = p.v.copy()
+        advance(p.n, dt, x0, v0, r0, e0, vhalf, f1.dv, f1.drho, f1.de, p.x, p.v, p.rho, p.e,
+                p.rho_ref)
+        self.state.update()
+        return 0.0
+
+    @property
+    def drho(self) -> np.ndarray:
+        """The density rate of the last (corrector) evaluation: the kinetics' shock detector."""
+        return self.f1.drho
+
+    @property
+    def vsig(self) -> np.ndarray:
+        return self.f0.vsig
+
+    # ------------------------------------------------------------------ restart
+    def checkpoint(self):
+        return ({"x_built": self.x_built, "h_built": self.h_built}, {"rebuilds": self.rebuilds})
+
+    def restore(self, arrays: dict, attrs: dict) -> None:
+        """The ghost map and Verlet list exactly as the continuous run had them (built from
+        the saved build positions), then the current state.  The list's order fixes the
+        summation order, so this keeps a restart bit-for-bit."""
+        p = self.state.p
+        x_now, h_now = p.x, p.h
+        p.x = np.ascontiguousarray(arrays["x_built"])
+        p.h = np.ascontiguousarray(arrays["h_built"])
+        self.rebuild(reorder=False)
+        p.x, p.h = x_now, h_now
+        self.rebuilds = int(attrs["rebuilds"])
+        self.state.update()
+        self._fill()
+
+
+class ProgrammedBurn(Stage):
+    """Programmed burn (docs/method.md §3; ``burn.programmed``): at the start of a
+    step, light every particle whose lighting time has come; while HE remains unlit, vote
+    dt <= dx / D_max (at most one particle layer lights per step)."""
+
+    name = "programmed"
+
+    def __init__(self, state: State):
+        self.state = state
+        d_max = state.tables.max_speed
+        self.dt_burn = state.problem.domain.dx / d_max if d_max > 0 else np.inf
+        self.released = 0.0
+
+    def rates(self, t: float) -> None:
+        p, tb = self.state.p, self.state.tables
+        self.released = programmed.light(p.n, t, p.t_light, p.W, p.e, p.mass, p.material, tb.q)
+        if self.released > 0.0:
+            self.state.update()
+
+    def dt_vote(self, t: float) -> dict[str, float]:
+        p = self.state.p
+        if np.isfinite(self.dt_burn) and np.any((p.W > 0) & np.isfinite(p.t_light)):
+            return {"burn": self.dt_burn}
+        return {}
+
+    def finalize(self, t: float, dt: float) -> float:
+        return self.released
+
+
+class Kinetics(Stage):
+    """Reactive kinetics (docs/method.md §4; ``burn.kinetics``) over the step at the
+    end-of-step density, sub-cycled so W changes by at most ``DW_SUBSTEP`` a sub-step; votes
+    dt <= DW_STEP / max |dW/dt| of the last step."""
+
+    name = "kinetics"
+
+    def __init__(self, state: State, hydro: ClassicHydro):
+        self.state, self.hydro = state, hydro
+        self.burn_rate = np.zeros(state.p.n)  # |dW/dt| after the last kinetics update
+
+    def dt_vote(self, t: float) -> dict[str, float]:
+        rmax = float(self.burn_rate.max())
+        return {"burn": kinetics.DW_STEP / rmax} if rmax > 0.0 else {}
+
+    def finalize(self, t: float, dt: float) -> float:
+        p, tb = self.state.p, self.state.tables
+        if self.burn_rate.shape[0] != p.n:
+            self.burn_rate = np.zeros(p.n)
+        released, fails, _ = kinetics.react(
+            p.n, t, dt, p.material, tb.burn_kind, tb.burn_par, tb.q, tb.eos_kind, tb.eos_par,
+            tb.pmin, p.rho, p.e, p.W, p.aux, p.p, p.c, p.p_front, p.t_shock, self.hydro.drho,
+            p.mass, p.h, kinetics.DW_SUBSTEP, self.burn_rate)
+        self.state.eos_fails += fails
+        return released
+
+    def checkpoint(self):
+        return {"burn_rate": self.burn_rate}, {}
+
+    def restore(self, arrays: dict, attrs: dict) -> None:
+        self.burn_rate = np.ascontiguousarray(arrays["burn_rate"])
+
+
+def make_stages(state: State) -> tuple[list[Stage], ClassicHydro]:
+    """The problem's stages in step order, and its hydro stage."""
+    hydro = ClassicHydro(state)
+    stages: list[Stage] = []
+    if state.tables.max_speed > 0:
+        stages.append(ProgrammedBurn(state))
+    stages.append(hydro)
+    if state.tables.has_kinetics:
+        stages.append(Kinetics(state, hydro))
+    return stages, hydro
+
+
+# ----------------------------------------------------------------------------- the stepper
+@dataclass(frozen=True)
+class StepResult:
+    """What one step did: the dt taken, the limiter that set it, and the chemical energy
+    each stage released (in stage order)."""
+
+    dt: float
+    limiter: str
+    releases: tuple[float, ...]
+
+    @property
+    def released(self) -> float:
+        return sum(self.releases)
+
+
+class Stepper:
+    """Advances a problem's particles one step at a time through its stages.
+
+    The public interface (all that ``solver.simulation`` uses): ``step``, ``energy``,
+    ``bad_particles``, ``neighbours``, ``stats``, ``checkpoint`` / ``restore``, and
+    ``smooth_initial_density``; ``limiter`` is the last step's limiter."""
+
+    def __init__(self, problem: Problem, particles: Particles,
+                 tables: MaterialTables | None = None):
+        tables = tables or MaterialTables.pack(problem.materials)
+        self.state = State(problem, particles, tables)
+        self.stages, self.hydro = make_stages(self.state)
+        self.limiter = "cfl"
+        self.limiter_counts = dict.fromkeys(LIMITERS, 0)
+
+    @property
+    def p(self) -> Particles:
+        return self.state.p
+
+    def step(self, t: float, dt_cap: float) -> StepResult:
+        """Advance one step of at most dt_cap from t."""
+        for s in self.stages:
+            s.rates(t)
+        votes: dict[str, float] = {}
+        for s in sorted(self.stages, key=lambda s: s is not self.hydro):
+            for k, v in s.dt_vote(t).items():
+                votes[k] = min(votes.get(k, np.inf), v)
+            if s is self.hydro:
+                votes["output"] = dt_cap
+        self.limiter = min(votes, key=votes.get)
+        dt = votes[self.limiter]
+        self.limiter_counts[self.limiter] += 1
+        releases = tuple(s.finalize(t, dt) for s in self.stages)
+        return StepResult(dt=dt, limiter=self.limiter, releases=releases)
+
+    def smooth_initial_density(self) -> None:
+        self.hydro.smooth_initial_density()
+
+    def energy(self) -> tuple[float, float]:
+        """(kinetic, internal) energy of the real particles."""
+        p = self.state.p
+        ke = 0.5 * float(np.sum(p.mass * (p.v[:, 0] ** 2 + p.v[:, 1] ** 2)))
+        return ke, float(np.sum(p.mass * p.e))
+
+    def bad_particles(self, e_floor: float) -> np.ndarray:
+        """Indices of unsound particles (see ``count_bad``); empty when all are sound."""
+        p = self.state.p
+        if count_bad(p.n, p.x, p.rho, p.e, e_floor) == 0:
+            return np.empty(0, np.int64)
+        ok = (np.isfinite(p.x).all(axis=1) & np.isfinite(p.e) & np.isfinite(p.rho)
+              & (p.rho > 0) & (p.e >= e_floor))
+        return np.nonzero(~ok)[0]
+
+    def slowest(self) -> int:
+        """The particle that sets the CFL limit (smallest h / vsig)."""
+        p = self.state.p
+        return int(np.argmin(p.h / np.maximum(self.hydro.vsig, 1e-300)))
+
+    def neighbours(self, i: int) -> set[int]:
+        return self.hydro.neighbours(i)
+
+    def stats(self) -> dict:
+        """Counters for the manifest."""
+        return {"ghosts": self.hydro.n_ghosts, "neighbour_rebuilds": self.hydro.rebuilds,
+                "limiter_counts": dict(self.limiter_counts),
+                "eos_fallbacks": self.state.eos_fails}
+
+    def checkpoint(self) -> tuple[dict[str, np.ndarray], dict]:
+        """The stepper's and its stages' state beyond the particles."""
+        arrays: dict[str, np.ndarray] = {}
+        attrs: dict = {"limiter_counts": dict(self.limiter_counts),
+                       "eos_fallbacks": self.state.eos_fails}
+        for s in self.stages:
+            a, b = s.checkpoint()
+            arrays.update(a)
+            attrs.update(b)
+        return arrays, attrs
+
+    def restore(self, arrays: dict, attrs: dict) -> None:
+        """Continue from ``checkpoint`` (after the particles were restored)."""
+        self.limiter_counts.update(attrs["limiter_counts"])
+        self.state.eos_fails = int(attrs["eos_fallbacks"])
+        for s in self.stages:
+            s.restore(arrays, attrs)

@@ -1,0 +1,163 @@
+"""Problem 2 study (shock initiation, the Pop plot; docs/method.md §7):
+``detsph study p2``.
+
+One run per screen velocity and kinetics; the run distance x* by the two-line construction
+(``detsph.analysis.popplot``); a table, power-law fits and a figure against the reference fits.
+A finished run of the same resolved deck and detsph version is reused (``workflows.reuse``).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+
+from ..analysis.popplot import front_trajectory, power_fit, run_distance
+from ..analysis.profiles import column_profile
+from ..deck import apply_overrides, load_deck
+from ..errors import DeckError
+from ..io import read_run
+from ..materials import get as get_material
+from ..plots import pop_plot
+from ..reference.hugoniot import eos_functions, find_root, shock_state
+from ..solver.simulation import Simulation
+from .reuse import finished_run
+
+# ----------------------------------------------------------------------------- problem 2
+#: explosives of the Pop-plot study: kinetics label -> material set, CJ speed, screen speeds
+P2_EXPLOSIVES = {
+    "tatb-1.91": {"kinetics": {"ig-lx17-1997": "lx17-ig1997", "mk": "tatb-mk"}, "d_cj": 7.58,
+                  "velocities": (0.62, 0.72, 0.85, 1.0, 1.15, 1.35),
+                  "reference": None},
+    "hmx-1.86": {"kinetics": {"mk": "hmx-mk", "ig-lx14": "lx14-ig"}, "d_cj": 8.82,
+                 "velocities": (0.3, 0.4, 0.5, 0.6, 0.75, 0.9),
+                 "reference": ("PBX 9404", "PBX 9501")},
+}
+P2_INTERFACE = 15.0  # mm, screen/HE interface of problems/p2_pop_plot.toml
+
+
+def al_screen_state(U: float) -> dict:
+    """The paper's screen state for particle velocity U (docs/method.md §7, problem 2)."""
+    D = 5.333 + 1.356 * U
+    return {"density": 2.71 * D / (D - U), "energy": 0.5 * U * U, "velocity": U}
+
+
+def input_pressure(U: float, material: str) -> float:
+    """Input pressure of the HE for screen velocity U by impedance matching, independent of the
+    kinetics: the reactant's Hugoniot (from its EOS, ``analysis.hugoniot``) meets the screen's
+    release from (U, rho0 D U), taken as the mirror of the paper's Al Hugoniot about u = U,
+    P(u) = rho0 (5.333 + 1.356 (2U - u)) (2U - u)."""
+    reactant = get_material(material).reactant
+    pfun, _ = eos_functions(reactant)
+
+    def mismatch(u: float) -> float:
+        w = 2.0 * U - u
+        return shock_state(pfun, reactant.rho0, u).p - 2.71 * (5.333 + 1.356 * w) * w
+
+    u = find_root(mismatch, U, 2.0 * U)  # a softer HE than Al: the interface speeds up
+    return float(shock_state(pfun, reactant.rho0, u).p)
+
+
+def steady_stop(d_cj: float, dx: float, span: float = 1.5):
+    """stop_when: the front has run at > 0.95 D_CJ for ``span`` us (detonation established)."""
+    hist: list[tuple[float, float]] = []
+
+    def stop(sim) -> bool:
+        p = sim.particles
+        he = p.material == p.material.max()
+        x, pc = column_profile(p.x[he, 0], p.p[he], dx)
+        above = np.nonzero(pc >= 1.0)[0]
+        if above.size == 0:
+            return False
+        hist.append((sim.t, float(x[above[-1]])))
+        t = np.array([h[0] for h in hist])
+        xf = np.array([h[1] for h in hist])
+        late = t >= t[-1] - span
+        if t[-1] - t[0] < span + 0.5 or late.sum() < 5:
+            return xf[-1] > sim.problem.domain.x[1] - 2.0
+        return bool(np.polyfit(t[late], xf[late], 1)[0] > 0.95 * d_cj) or \
+            xf[-1] > sim.problem.domain.x[1] - 2.0
+
+    return stop
+
+
+def _input_pressure(run, dx: float, interface: float) -> float:
+    """Mean HE pressure behind the front once the shock is 1-2 mm into the HE (sustained)."""
+    for s in run:
+        he = s.material == s.material.max()
+        x, p = column_profile(s.x[he, 0], s.p[he], dx)
+        above = np.nonzero(p >= 1.0)[0]
+        if above.size and x[above[-1]] > interface + 1.0:
+            front = x[above[-1]]
+            m = (x > interface + 0.3) & (x < front - 0.3)
+            return float(p[m].mean()) if m.any() else float("nan")
+    return float("nan")
+
+
+def study_p2(out: Path, overrides: list[str] | None = None, progress: bool = True) -> list[dict]:
+    """Pop plot (paper problem 2): one run per screen velocity and kinetics; x* by the
+    standard two-line construction (``analysis.popplot``); table, fits and figure.  P_GPa is
+    the impedance-matched input pressure (``input_pressure``, the same for every kinetics);
+    P_measured_GPa the mean HE pressure behind the front 1 mm into the HE.
+
+    Study options among the overrides: ``explosive=tatb-1.91|hmx-1.86``,
+    ``velocities=[...]`` (km/s), ``kinetics=[...]`` (labels); the rest go to the deck."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    opts, deck_sets = {}, []
+    for item in overrides or []:
+        key = item.split("=", 1)[0].strip()
+        if key in ("explosive", "velocities", "kinetics"):
+            opts[key] = apply_overrides({}, [item])[key]
+        else:
+            deck_sets.append(item)
+    name = opts.get("explosive", "tatb-1.91")
+    if name not in P2_EXPLOSIVES:
+        raise DeckError(f"study p2: explosive '{name}' unknown; one of {', '.join(P2_EXPLOSIVES)}")
+    spec = P2_EXPLOSIVES[name]
+    velocities = [float(u) for u in opts.get("velocities", spec["velocities"])]
+    kin = {k: v for k, v in spec["kinetics"].items() if k in opts.get("kinetics", spec["kinetics"])}
+    rows = []
+    for label, material in kin.items():
+        for U in velocities:
+            st = al_screen_state(U)
+            sets = [f"materials.he.from='{material}'", f"regions.0.density='{st['density']} g/cm3'",
+                    f"regions.0.energy='{st['energy']} kJ/g'",
+                    f"regions.0.velocity=['{U} km/s', '0 km/s']", "output.every='0.1 us'",
+                    "time.end='12 us'", *deck_sets]
+            prob = load_deck("p2", sets)
+            d = out / f"{label}_U{U:g}"
+            man = finished_run(d, prob)
+            if man is None:
+                res = Simulation(prob).run(d, progress=progress, overwrite=True,
+                                           stop_when=steady_stop(spec["d_cj"], prob.domain.dx))
+                man = res.manifest
+            run = read_run(d)
+            t, x = front_trajectory(run, prob.domain.dx)
+            rd = run_distance(t, x, P2_INTERFACE, spec["d_cj"])
+            rows.append({"kinetics": label, "U_kms": U, "P_GPa": input_pressure(U, material),
+                         "P_measured_GPa": _input_pressure(run, prob.domain.dx, P2_INTERFACE),
+                         "xstar_mm": rd.xstar, "tstar_us": rd.tstar,
+                         "xstar_speed_mm": rd.x_speed, "tstar_speed_us": rd.t_speed,
+                         "u_shock_kms": rd.u_shock, "d_final_kms": rd.d_final,
+                         "particles": man["particles"], "steps": man["steps"],
+                         "wall_s": man["wall_s"], "eos_fallbacks": man["eos_fallbacks"],
+                         "energy_error": man["energy_error"]})
+    keys = list(rows[0])
+    with (out / "pop_plot.csv").open("w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys)
+        w.writeheader()
+        w.writerows(rows)
+    fits = {}
+    for label in kin:
+        r = [q for q in rows if q["kinetics"] == label]
+        p = np.array([q["P_GPa"] for q in r])
+        xs = np.array([q["xstar_mm"] for q in r])
+        if np.isfinite(xs).sum() >= 2:
+            fits[label] = dict(zip(("a", "b"), power_fit(p, xs), strict=True))
+    (out / "pop_fits.json").write_text(json.dumps({"explosive": name, "fits": fits}, indent=1))
+    pop_plot(rows, fits, spec["reference"], out / "pop_plot.png",
+             f"Pop plot, {name} (paper problem 2)")
+    return rows

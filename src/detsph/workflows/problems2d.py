@@ -1,0 +1,157 @@
+"""Studies of the paper's 2D problems 3-6 (docs/method.md §7): ``detsph study p3|p4|p5|p6``.
+
+Each study runs the problem's variants (named like ``delta=0.1``), follows the acceptor's
+detonation and shock fronts along the symmetry axis at every step, and writes
+- ``DIR/outcomes.csv``: variant, steady_detonation, burned_fraction, front_speed_kms,
+  dead_zone_mm2, particles, wall_s (then the run distance and the final front positions);
+- ``DIR/history.csv`` and ``history.png``: front positions and burned fraction against time;
+- ``DIR/<variant>_<field>_t<T>.png``: particle fields (W for problems 3-5, rho for 6) at the
+  paper's times with the detonation (W = 1/2) and shock (p = 1 GPa) fronts drawn;
+- for problem 3, ``fronts.csv``: the axis front of run 1 against run 2 at 1.5, 3, 4.5 us.
+Definitions of the outcomes: :mod:`detsph.analysis.detonation2d`.  The materials are the same
+sets in every problem (docs/method.md §6: one parameter set per material); nothing is
+tuned per problem.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..analysis import detonation2d as d2
+from ..deck import load_deck
+from ..io import read_run
+from ..plots import field_map, front_histories
+from ..solver.simulation import Simulation
+from .reuse import finished_run
+
+AXIS_BAND = 0.5  # mm: the axis fronts are taken over particles with y <= this
+
+#: problem -> deck, variants (name -> overrides), field drawn, times of the field maps
+PROBLEMS_2D = {
+    "p3": {"deck": "p3", "field": "W", "variants": {
+        "run1": [],
+        "run2": ["resolution.dx='0.005 cm'", "sph.h_factor=1.31"]},
+        "times": {"run1": (1.5, 3.0, 4.5), "run2": (1.5, 3.0, 4.5)}},
+    "p4": {"deck": "p4", "field": "W", "variants": {
+        f"delta={d:g}": [f"regions.1.x=['0 cm', '{d:g} cm']",
+                         f"regions.2.x=['{d:g} cm', '{d + 1.5:g} cm']"] for d in (0.1, 0.2)},
+        "times": {"delta=0.1": (1.2,), "delta=0.2": (1.0,)}},
+    "p5": {"deck": "p5", "field": "W", "variants": {
+        f"delta={d:g}": [f"regions.0.x=['0 cm', '{d:g} cm']",
+                         f"regions.1.x=['{d:g} cm', '{d + 1.5:g} cm']"] for d in (0.2, 0.4)},
+        "times": {"delta=0.2": (1.0, 2.0), "delta=0.4": (1.0, 2.0)}},
+    "p6": {"deck": "p6", "field": "rho", "variants": {"base": []},
+           "times": {"base": (2.5, 4.5)}},
+}
+
+
+class FrontMonitor:
+    """Per-step record of the acceptor's axis fronts and burned fraction (a ``monitor`` for
+    :meth:`Simulation.run`), taken every ``every`` steps."""
+
+    def __init__(self, acceptor: int, every: int = 2):
+        self.mid, self.every, self.rows = acceptor, every, []
+
+    def __call__(self, sim) -> None:
+        if sim.step_count % self.every:
+            return
+        p = sim.particles
+        self.rows.append((sim.t, d2.reaction_front(p, self.mid, AXIS_BAND),
+                          d2.shock_front(p, self.mid, AXIS_BAND), d2.burned_fraction(p, self.mid)))
+
+    def array(self) -> np.ndarray:
+        return np.array(self.rows, float).reshape(-1, 4)
+
+
+def _history_path(d: Path) -> Path:
+    return d / "front_history.csv"
+
+
+def run_variant(d: Path, prob, acceptor: int, progress: bool) -> tuple[dict, np.ndarray]:
+    """Run one variant into d (or reuse a finished run of the same deck there): its manifest
+    and front history (t, x_detonation, x_shock, burned_fraction)."""
+    man = finished_run(d, prob)
+    if man is not None and _history_path(d).is_file():
+        return man, np.loadtxt(_history_path(d), delimiter=",", skiprows=1, ndmin=2)
+    mon = FrontMonitor(acceptor)
+    far_end = max(r.x[1] for r in prob.regions if r.material == list(prob.materials)[acceptor])
+
+    def arrived(sim) -> bool:  # the detonation has reached the far end of the acceptor
+        return d2.reaction_front(sim.particles, acceptor, AXIS_BAND) >= far_end - 3 * \
+            prob.domain.dx
+    res = Simulation(prob).run(d, progress=progress, overwrite=True, monitor=mon,
+                               stop_when=arrived)
+    hist = mon.array()
+    np.savetxt(_history_path(d), hist, delimiter=",", header="t_us,x_det_mm,x_shock_mm,burned",
+               comments="")
+    return res.manifest, hist
+
+
+def study_2d(problem: str, out: Path, overrides: list[str] | None = None,
+             progress: bool = True, variants: list[str] | None = None) -> list[dict]:
+    """Run the variants of paper problem 3, 4, 5 or 6 and write its outcomes and figures."""
+    spec = PROBLEMS_2D[problem]
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    names = variants or list(spec["variants"])
+    rows, hists = [], {}
+    for name in names:
+        prob = load_deck(spec["deck"], [*spec["variants"][name], *(overrides or [])])
+        mats = list(prob.materials)
+        acceptor = mats.index("sample")
+        d = out / name.replace("=", "_")
+        man, hist = run_variant(d, prob, acceptor, progress)
+        hists[name] = hist
+        run = read_run(d)  # read lazily: run 2 of problem 3 holds 330,000 particles a snapshot
+        last = run[-1]
+        mat = prob.materials["sample"]
+        d_cj = mat.burn.D
+        st = d2.steadiness(hist[:, 0], hist[:, 1], d_cj)
+        start = min(r.x[0] for r in prob.regions if r.material == "sample")
+        rows.append({
+            "variant": name, "steady_detonation": st.steady,
+            "burned_fraction": d2.burned_fraction(last, acceptor),
+            "front_speed_kms": st.speed,
+            "dead_zone_mm2": d2.dead_zone_area(last, acceptor, prob.domain.dx ** 2),
+            "particles": man["particles"], "wall_s": man["wall_s"],
+            "d_cj_kms": d_cj, "t_end_us": last.t, "run_mm": st.run,
+            "x_det_final_mm": float(np.nanmax(hist[:, 1])) - start
+            if np.isfinite(hist[:, 1]).any() else math.nan,
+            "x_shock_final_mm": float(np.nanmax(hist[:, 2])) - start
+            if np.isfinite(hist[:, 2]).any() else math.nan,
+            "status": man.get("status", ""), "energy_error": man.get("energy_error", math.nan),
+        })
+        explosive = np.array([prob.materials[k].is_explosive for k in mats])
+        for t in spec["times"].get(name, ()):
+            if abs(run.times[run.index_at(t)] - t) > 1e-6:
+                continue  # stopped before this time (the detonation had arrived)
+            s = run.at(t)
+            y, xd, xs = d2.front_curves(s, acceptor, 2.0 * prob.domain.dx)
+            field_map(s, spec["field"], out / f"{d.name}_{spec['field']}_t{t:g}.png",
+                      f"problem {problem[1:]}, {name}: {spec['field']} at t = {t:g} us",
+                      fronts=[("detonation front (W = 1/2)", xd, y),
+                              ("shock front (p = 1 GPa)", xs, y)],
+                      grey=~explosive[s.material] if spec["field"] == "W" else None)
+    with (out / "outcomes.csv").open("w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    with (out / "history.csv").open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["variant", "t_us", "x_det_mm", "x_shock_mm", "burned_fraction"])
+        for name, h in hists.items():
+            w.writerows([[name, *map(float, r)] for r in h])
+    front_histories(hists, out / "history.png", f"{problem}: acceptor fronts on the axis")
+    if problem == "p3" and len(hists) == 2:
+        with (out / "fronts.csv").open("w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["t_us", *[f"x_det_{k}_mm" for k in hists], "difference_mm"])
+            for t in spec["times"]["run1"]:
+                xs = [float(np.interp(t, h[:, 0], np.nan_to_num(h[:, 1], nan=-1.0)))
+                      for h in hists.values()]
+                w.writerow([t, *xs, xs[0] - xs[1]])
+    return rows

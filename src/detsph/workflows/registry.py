@@ -1,0 +1,13 @@
+"""The studies ``detsph study NAME`` runs: a plain table of name -> function(out, overrides,
+progress) -> rows."""
+
+from __future__ import annotations
+
+from functools import partial
+
+from .p1 import study_p1
+from .p2 import study_p2
+from .problems2d import PROBLEMS_2D, study_2d
+
+STUDIES = {"p1": study_p1, "p2": study_p2,
+           **{key: partial(study_2d, key) for key in PROBLEMS_2D}}

@@ -1,0 +1,40 @@
+"""Reuse of finished runs by the studies: a study run again only re-analyses what it has.
+
+A run folder is reused when its manifest says it finished (or stopped early on the study's
+own criterion), it was made by the same detsph version, and its ``deck.toml`` is the same
+resolved deck: every material written in full (``Problem.resolved_deck``), so an edit to a
+material file, or to a mixture phase it names, makes the study run again.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+
+import tomli_w
+
+from ..io import DECK_NAME, read_manifest
+from ..problem import Problem
+from ..version import __version__
+
+REUSABLE_STATUS = ("finished", "stopped early")
+
+
+def same_deck(d: Path, problem: Problem) -> bool:
+    """The run in d was made from the same resolved deck (compared as parsed TOML)."""
+    try:
+        ran = tomllib.loads((Path(d) / DECK_NAME).read_text())
+    except (FileNotFoundError, OSError, tomllib.TOMLDecodeError):
+        return False
+    return ran == tomllib.loads(tomli_w.dumps(problem.resolved_deck()))
+
+
+def finished_run(d: Path, problem: Problem) -> dict | None:
+    """The manifest of a reusable run of ``problem`` in d (module docstring), else None."""
+    try:
+        man = read_manifest(d)
+    except (FileNotFoundError, OSError, ValueError):
+        return None
+    ok = (man.get("status") in REUSABLE_STATUS and man.get("detsph_version") == __version__
+          and same_deck(d, problem))
+    return man if ok else None

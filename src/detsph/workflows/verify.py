@@ -1,0 +1,429 @@
+"""Verification problems as library functions, shared by the tests and ``detsph verify``.
+
+Each function runs one problem at one resolution and returns its figures of merit measured
+against an independent reference: an exact solution (Sod: Toro's exact Riemann solver; Noh
+1987; Sedov by Kamm & Timmes 2007; the CJ + Taylor wave of problem 1) or a published number.
+
+Each run is computed once per process (``once``): the runs are deterministic, so the tests of
+``tests/verification`` and ``detsph verify`` in the same process share them; every call gets
+its own copy of the result.
+"""
+
+from __future__ import annotations
+
+import copy
+import csv
+import functools
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .. import materials
+from ..analysis import column_profile, l1_error, leading_crossing
+from ..analysis.p1 import P1_CJ, measure, profiles
+from ..analysis.popplot import front_trajectory, run_distance
+from ..deck import load_deck, problem_from_dict
+from ..errors import InstabilityError
+from ..geometry import build_particles
+from ..io import read_run
+from ..particles import Particles
+from ..plots import verification_figure
+from ..reference.hugoniot import cj_state, eos_functions, shock_state
+from ..reference.lagrange1d import run_deck
+from ..reference.noh import noh_exact, noh_shock_radius
+from ..reference.riemann import sod_exact
+from ..reference.sedov import sedov_exact, sedov_shock_radius
+from ..solver.simulation import Simulation
+from ..version import __version__
+from .p2 import P2_INTERFACE, al_screen_state, steady_stop
+
+
+def once(fn):
+    """Compute ``fn(*args)`` once per process for each argument tuple; return copies."""
+    cached = functools.cache(fn)
+
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        return copy.deepcopy(cached(*args, **kwargs))
+
+    wrapper.cache_clear = cached.cache_clear
+    return wrapper
+
+
+# ----------------------------------------------------------------------------- Sod
+#: Sod (1978) as two regions of an ideal gas 1.4: p = (gamma - 1) rho e gives 1 and 0.1
+SOD_REGIONS = [{"material": "gas", "x": ["0 mm", "0.5 mm"], "energy": "2.5 kJ/g"},
+               {"material": "gas", "x": ["0.5 mm", "1 mm"], "density": "0.125 g/cm3",
+                "energy": "2 kJ/g"}]
+#: SPH settings for Sod: variable h (the rarefaction expands the gas 2.35x) and the smoothed
+#: initial density (an 8:1 jump ejects the light particles, ``hydro.classic.shepard_density``)
+SOD_SPH = {"alpha": 1.0, "beta": 2.0, "h_factor": 1.33, "variable_h": True,
+           "initial_density": "smoothed"}
+
+
+def strip_deck(n=200, rows=4, length="1 mm", end="0.2 us", left="wall", right="wall",
+               regions=None, material=None, sph=None, times=()):
+    """A gas strip along x, periodic in y (ideal gas 1.4 unless told)."""
+    return {
+        "problem": {"name": "strip"},
+        "time": {"end": end, "cfl": 0.3},
+        "resolution": {"n": n},
+        "domain": {"x": ["0 mm", length], "rows": rows},
+        "boundary": {"left": left, "right": right, "bottom": "periodic", "top": "periodic"},
+        "sph": sph or {"alpha": 1.0, "beta": 2.0, "h_factor": 1.33},
+        "output": {"times": list(times)},
+        "materials": {"gas": material or {"from": "ideal-gas-1.4"}},
+        "regions": regions or [{"material": "gas"}],
+    }
+
+
+def sod_problem(n: int, sph: dict | None = None):
+    return problem_from_dict(strip_deck(n=n, rows=4, regions=SOD_REGIONS, end="0.2 us",
+                                        sph=sph))
+
+
+def _sod_l1(x, rho, u, p) -> dict:
+    ex = dict(zip(("rho", "u", "p"), sod_exact(x, 0.2)[:3], strict=True))
+    return {k: l1_error(x, f, ex[k], 0.1, 0.9) for k, f in (("rho", rho), ("u", u), ("p", p))}
+
+
+@once
+def sod_sph(n: int) -> dict:
+    """Sod with SPH on a 4-row strip: L1 of rho, u, p over 0.1 <= x <= 0.9 at t = 0.2."""
+    prob = sod_problem(n, SOD_SPH)
+    sim = Simulation(prob)
+    sim.run(progress=False)
+    p, dx = sim.particles, prob.domain.dx
+    cols = [column_profile(p.x[:, 0], f, dx) for f in (p.rho, p.v[:, 0], p.p)]
+    out = _sod_l1(cols[0][0], cols[0][1], cols[1][1], cols[2][1])
+    out["energy"] = sim.energy_error()
+    out["profile"] = (cols[0][0], cols[0][1], cols[1][1], cols[2][1])
+    return out
+
+
+@once
+def sod_grid(n: int) -> dict:
+    """Sod with the 1D Lagrangian code (n cells): the same L1 errors."""
+
+    res = run_deck(sod_problem(n))
+    pr = res.at(0.2)
+    out = _sod_l1(pr.x, pr.rho, pr.u, pr.p)
+    out["energy"] = res.energy_error
+    out["profile"] = (pr.x, pr.rho, pr.u, pr.p)
+    return out
+
+
+# ----------------------------------------------------------------------------- Noh, Sedov
+GAS_53 = {"rho0": "1 g/cm3", "eos": {"type": "polytropic", "gamma": 1.6666666667},
+          "description": "ideal monatomic gas, gamma = 5/3 (Noh problem)",
+          "source": "W. F. Noh, J. Comput. Phys. 72 (1987) 78"}
+NOH_T = 0.6
+SEDOV_T = 0.1
+SEDOV_SIGMA = 0.03
+
+
+def quarter_disc_problem(n: int, L: float, end: float, material: dict, sph: dict):
+    """A quarter plane [0, L]^2 with symmetry planes at x = 0 and y = 0, free outer sides,
+    filled with the particles of the quarter disc r < L."""
+    deck = {
+        "problem": {"name": "quarter"},
+        "time": {"end": f"{end} us", "cfl": 0.3},
+        "resolution": {"n": n},
+        "domain": {"x": ["0 mm", f"{L} mm"], "y": ["0 mm", f"{L} mm"]},
+        "boundary": {"left": "symmetry", "bottom": "symmetry", "right": "free", "top": "free"},
+        "sph": sph,
+        "materials": {"gas": material},
+        "regions": [{"material": "gas"}],
+    }
+    prob = problem_from_dict(deck)
+    p = build_particles(prob)
+    keep = np.hypot(p.x[:, 0], p.x[:, 1]) < L
+    p.permute(keep)
+    p.id[:] = np.arange(p.n)
+    return prob, p
+
+
+def radial_profile(p: Particles, f: np.ndarray, dx: float):
+    """Shell means of f in bins of |x| of width dx."""
+    return column_profile(np.hypot(p.x[:, 0], p.x[:, 1]), f, dx)
+
+
+@once
+def noh_sph(n: int) -> dict:
+    """2D cylindrical Noh (gamma 5/3) at t = 0.6: post-shock plateau (mean rho over
+    [0.3, 0.8] r_s; exact 16), shock radius (rho = 10 crossing; exact 0.2), pre-shock error,
+    L1 of rho over [0, 1.5 r_s] relative to the post-shock density 16."""
+    prob, p = quarter_disc_problem(n, 1.0, NOH_T, GAS_53,
+                                   {"alpha": 1.0, "beta": 2.0, "h_factor": 1.33})
+    r = np.hypot(p.x[:, 0], p.x[:, 1])
+    p.v[:] = -p.x / r[:, None]
+    sim = Simulation(prob, p)
+    sim.run(progress=False)
+    rc, rho = radial_profile(sim.particles, sim.particles.rho, prob.domain.dx)
+    rs = float(noh_shock_radius(NOH_T))
+    band = (rc >= 0.3 * rs) & (rc <= 0.8 * rs)
+    near = rc < 2.5 * rs
+    ahead = (rc > 1.5 * rs) & (rc < 1.75 * rs)
+    exact = noh_exact(rc, NOH_T)["rho"]
+    pre_err = np.abs(rho[ahead] / exact[ahead] - 1.0).max()
+    return {"plateau": float(rho[band].mean()),
+            "shock": leading_crossing(rc[near], rho[near], 10.0),
+            "l1": l1_error(rc, rho, exact, 0.0, 1.5 * rs) / 16.0,
+            "pre_shock": float(pre_err), "energy": sim.energy_error(), "profile": (rc, rho)}
+
+
+@once
+def sedov_sph(n: int) -> dict:
+    """2D cylindrical Sedov (gamma 1.4, E0 = 1 per unit length, a Gaussian deposit of width
+    0.03) at t = 0.1: shock radius (half-maximum crossing; exact 0.3175), peak density (exact
+    6), L1 of rho inside the shock, blast energy."""
+    L = 0.4
+    prob, p = quarter_disc_problem(n, L, SEDOV_T, {"from": "ideal-gas-1.4"},
+                                   {"alpha": 1.0, "beta": 2.0, "h_factor": 2.0})
+    r = np.hypot(p.x[:, 0], p.x[:, 1])
+    w = np.where(r < 3 * SEDOV_SIGMA, np.exp(-(r / SEDOV_SIGMA) ** 2), 0.0)
+    p.e[:] = 0.25 * w / np.sum(p.mass * w)  # E0/4 on the quarter plane
+    sim = Simulation(prob, p)
+    sim.run(progress=False)
+    q = sim.particles
+    rc, rho = radial_profile(q, q.rho, prob.domain.dx)
+    rs = float(sedov_shock_radius(SEDOV_T, 1.0))
+    exact = sedov_exact(rc, SEDOV_T, 1.0)["rho"]
+    blast = 4.0 * (0.5 * np.sum(q.mass * np.sum(q.v ** 2, axis=1)) + np.sum(q.mass * q.e))
+    return {"shock": leading_crossing(rc, rho, 0.5 * (1.0 + rho.max())),
+            "peak": float(rho.max()), "l1": l1_error(rc, rho, exact, 0.0, rs),
+            "blast_energy": float(blast), "energy": sim.energy_error(), "profile": (rc, rho)}
+
+
+# ----------------------------------------------------------------------------- problem 1
+@once
+def p1_sph(n: int, boundary: str = "wall", sets=()) -> dict:
+    """Problem 1 with SPH at n particles along x (``analysis.p1.measure`` at t = 3 us)."""
+
+    prob = load_deck("p1", [f"resolution.n={n}", f"boundary.left='{boundary}'", *sets])
+    sim = Simulation(prob)
+    sim.run(progress=False)
+
+    class _Snap:
+        t = sim.t
+        x, p = sim.particles.x, sim.particles.p
+
+    out = measure(_Snap, prob.domain.dx, boundary)
+    out["energy"] = sim.energy_error()
+    out["profile"] = profiles(_Snap, prob.domain.dx, boundary)
+    return out
+
+
+@once
+def p1_grid(n: int, boundary: str = "wall") -> dict:
+    """Problem 1 with the 1D Lagrangian code (n cells over 6 cm)."""
+
+    prob = load_deck("p1", [f"resolution.n={n}", f"boundary.left='{boundary}'"])
+    res = run_deck(prob)
+    snap = res.snapshot(3.0)
+    out = measure(snap, prob.domain.dx, boundary)
+    out["energy"] = res.energy_error
+    out["profile"] = profiles(snap, prob.domain.dx, boundary)
+    return out
+
+
+# ----------------------------------------------------------------------------- problem 2
+@once
+def p2_xstar(U: float, n: int, material: str = "lx17-ig1997", code: str = "sph",
+             d_cj: float = 7.58) -> dict:
+    """Run distance of problem 2 for screen velocity U with SPH or the 1D grid code (same
+    deck, same EOS and kinetics modules): x*, t* (``analysis.popplot``).  The front
+    trajectory is sampled every 0.02 us, so the fastest transitions of the series (t* about
+    0.3 us) are resolved in both codes."""
+
+    st = al_screen_state(U)
+    prob = load_deck("p2", [
+        f"resolution.n={n}", f"materials.he.from='{material}'", "output.every='0.02 us'",
+        f"regions.0.density='{st['density']} g/cm3'", f"regions.0.energy='{st['energy']} kJ/g'",
+        f"regions.0.velocity=['{U} km/s', '0 km/s']", "time.end='8 us'"])
+    if code == "grid":
+
+        res = run_deck(prob)
+        snaps = [pr.to_snapshot() for pr in res.profiles]
+        energy = res.energy_error
+    else:
+
+
+        with tempfile.TemporaryDirectory() as d:  # stops once the detonation is steady,
+            res = Simulation(prob).run(d, progress=False,  # as `detsph study p2` does
+                                       stop_when=steady_stop(d_cj, prob.domain.dx))
+            snaps = list(read_run(d).snapshots)
+        energy = res.energy_error
+    t, x = front_trajectory(snaps, prob.domain.dx)
+    rd = run_distance(t, x, P2_INTERFACE, d_cj)
+    return {"xstar": rd.xstar, "tstar": rd.tstar, "energy": energy}
+
+
+# ----------------------------------------------------------------------------- EOS
+def eos_checks() -> list[tuple[str, float, float, float, str]]:
+    """(name, value, reference, relative tolerance, source) of EOS facts: the paper's Al
+    Hugoniot (docs/method.md §5) and the CJ states of the products JWLs (docs/method.md §8)."""
+
+    out = []
+    al = materials.get("al-paper")
+    pfun, _ = eos_functions(al)
+    for U, ref in ((1.0, 6.735), (2.0, 8.082)):
+        out.append((f"Al Hugoniot D at U = {U:g} km/s (km/s)",
+                    shock_state(pfun, al.rho0, U).D, ref, 0.005, "paper (docs/method.md §5)"))
+    for name, e0, (pcj, dcj), tol in (("lx17-products", 6.9, (27.0, 7.58), 0.01),
+                                      ("petn-products", 8.6, (22.0, 7.46), 0.03),
+                                      ("lx10-products", 10.4, (37.5, 8.82), 0.03)):
+        m = materials.get(name)
+        pf, cf = eos_functions(m)
+        cj = cj_state(pf, cf, m.rho0, e0 / m.rho0)
+        out.append((f"{name} CJ pressure (GPa)", cj.p, pcj, tol, "docs/method.md §8"))
+        out.append((f"{name} CJ speed (km/s)", cj.D, dcj, tol, "docs/method.md §8"))
+    return out
+
+
+# ----------------------------------------------------------------------------- detsph verify
+LEVELS = {
+    "quick": {"sod": (100, 200), "noh": (40, 60), "sedov": (40, 60), "p1": (300,),
+              "p1_grid": (600,), "sod_grid": (100, 200), "p2": (1.0,), "p2_n": 600},
+    "full": {"sod": (100, 200, 400), "noh": (40, 60, 80), "sedov": (40, 60, 80),
+             "p1": (300, 1500, 3000), "p1_grid": (300, 600), "sod_grid": (100, 200, 400),
+             "p2": (0.72, 0.85, 1.0, 1.15, 1.35), "p2_n": 3000},
+}
+
+
+def _order(errs: list[float], ns: list[int]) -> list[float]:
+    return [float(np.log(errs[k] / errs[k + 1]) / np.log(ns[k + 1] / ns[k]))
+            for k in range(len(ns) - 1)]
+
+
+def run_verify(out, level: str = "quick", progress=print) -> list[dict]:
+    """Run the verification suite; write ``out/report.md``, ``out/checks.csv`` and figures.
+
+    Every check names its reference and source; its bound is the acceptance threshold."""
+
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    lv = LEVELS[level]
+    checks: list[dict] = []
+    figs: list[str] = []
+    t_start = time.perf_counter()
+
+    def check(group, name, value, bound, ok, reference, source):
+        checks.append({"group": group, "check": name, "value": value, "bound": bound,
+                       "pass": bool(ok), "reference": reference, "source": source})
+        progress(f"  [{'pass' if ok else 'FAIL'}] {group}: {name} = {value:.5g} ({bound})")
+
+    # Sod, SPH and grid
+    sod_src = "exact Riemann solver (Toro 2009, ch. 4); Sod 1978"
+    curves = {}
+    for code, fn, key in (("SPH", sod_sph, "sod"), ("grid", sod_grid, "sod_grid")):
+        ns = list(lv[key])
+        res = {n: fn(n) for n in ns}
+        for q in ("rho", "u", "p"):
+            errs = [res[n][q] for n in ns]
+            orders = _order(errs, ns)
+            check(f"Sod ({code})", f"L1({q}) at n = {ns[-1]}", errs[-1], "< 0.015",
+                  errs[-1] < 0.015, "exact Riemann solution", sod_src)
+            check(f"Sod ({code})", f"observed order of L1({q}), n = {ns[0]}..{ns[-1]}",
+                  min(orders), "> 0 (errors fall)", min(orders) > 0, "exact Riemann solution",
+                  sod_src)
+        curves[code] = res[ns[-1]]["profile"]
+    x = np.linspace(0, 1, 1000)
+    ex = sod_exact(x, 0.2)
+    figs.append(verification_figure(
+        out / "sod.png", "Sod, t = 0.2", "x", ("rho", "u", "p"),
+        {k: (v[0], v[1:]) for k, v in curves.items()}, (x, ex[:3])))
+
+    # Noh and Sedov (2D, cylindrical)
+    for n in lv["noh"]:
+        r = noh_sph(n)
+        check("Noh 2D (SPH)", f"post-shock density, n = {n}", r["plateau"], "> 11 (exact 16)",
+              11 < r["plateau"] < 16.5, "rho = 16", "Noh, J. Comput. Phys. 72 (1987) 78")
+        check("Noh 2D (SPH)", f"shock radius, n = {n}", r["shock"], "within 0.03 of 0.2",
+              abs(r["shock"] - 0.2) < 0.03, "r_s = t/3", "Noh 1987")
+        check("Noh 2D (SPH)", f"L1(rho)/16 over [0, 1.5 r_s], n = {n}", r["l1"], "< 0.3",
+              r["l1"] < 0.3, "exact Noh profile", "Noh 1987")
+    for n in lv["sedov"]:
+        r = sedov_sph(n)
+        rs = float(sedov_shock_radius(SEDOV_T, 1.0))
+        check("Sedov 2D (SPH)", f"shock radius, n = {n}", r["shock"],
+              f"within 2 % of {rs:.4f}", abs(r["shock"] / rs - 1) < 0.02,
+              "Sedov-Taylor similarity solution", "Kamm & Timmes, LA-UR-07-2849 (2007)")
+        check("Sedov 2D (SPH)", f"L1(rho) inside the shock, n = {n}", r["l1"], "< 0.2",
+              r["l1"] < 0.2, "Sedov-Taylor similarity solution", "Kamm & Timmes 2007")
+
+    # problem 1, SPH and grid
+    cj_src = "CJ state + Taylor wave (docs/method.md §7, from the paper's CJ state)"
+    pcurves = {}
+    for code, fn, key in (("SPH", p1_sph, "p1"), ("grid", p1_grid, "p1_grid")):
+        ns = list(lv[key])
+        res = {n: fn(n) for n in ns}
+        for n in ns:
+            m = res[n]
+            check(f"P1 wall ({code})", f"front (P_CJ/2) error, n = {n}", m["front_half_err"],
+                  "|.| < 1 %", abs(m["front_half_err"]) < 0.01, "D t", cj_src)
+            check(f"P1 wall ({code})", f"wall plateau error, n = {n}", m["plateau_err"],
+                  "|.| < 2 %", abs(m["plateau_err"]) < 0.02, "8.0685 GPa", cj_src)
+            check(f"P1 wall ({code})", f"L1(p)/P_CJ, n = {n}", m["l1_p_rel"], "< 3 %",
+                  m["l1_p_rel"] < 0.03, "exact profile", cj_src)
+        if len(ns) > 1:
+            orders = _order([res[n]["l1_p"] for n in ns], ns)
+            check(f"P1 wall ({code})", f"observed order of L1(p), n = {ns[0]}..{ns[-1]}",
+                  min(orders), "reported (instant release: partly self-similar)", True,
+                  "exact profile", cj_src)
+        pcurves[code] = res[ns[-1]]["profile"]
+    m = p1_sph(lv["p1"][-1], "free", ("sph.variable_h=true",))
+    check("P1 free surface (SPH, variable h)", f"p at x = 0, n = {lv['p1'][-1]}",
+          m["p_surface_err"], "|.| < 5 %", abs(m["p_surface_err"]) < 0.05, "1.0237 GPa", cj_src)
+    x = np.linspace(0, P1_CJ.D * 3.0 * 1.1, 2000)
+    figs.append(verification_figure(
+        out / "p1.png", "Problem 1, t = 3 us (wall)", "x (mm)", ("p (GPa)",),
+        {k: (v[0], (v[1],)) for k, v in pcurves.items()},
+        (x, (P1_CJ.profile(x, 3.0, "wall")["p"],))))
+
+    # EOS facts
+    for name, val, ref, tol, src in eos_checks():
+        check("EOS", name, val, f"within {tol:.1%} of {ref:g}", abs(val / ref - 1) < tol,
+              f"{ref:g}", src)
+    for U in lv["p2"]:
+        try:
+            a = p2_xstar(U, lv["p2_n"], code="sph")
+            b = p2_xstar(U, lv["p2_n"], code="grid")
+        except InstabilityError as exc:  # a failed run is a failed check, not a lost report
+            check("P2 SPH vs grid (I&G LX-17)", f"run at U = {U:g} km/s, n = {lv['p2_n']}",
+                  float("nan"), f"completes ({exc})", False, "-", "-")
+            continue
+        ratio = a["xstar"] / b["xstar"]
+        check("P2 SPH vs grid (I&G LX-17)", f"x* SPH / x* grid at U = {U:g} km/s, "
+              f"n = {lv['p2_n']}", ratio, "within 15 %", abs(ratio - 1) < 0.15,
+              f"grid x* = {b['xstar']:.3f} mm", "1D Lagrangian code, same EOS and kinetics")
+    wall = time.perf_counter() - t_start
+    with (out / "checks.csv").open("w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(checks[0]))
+        w.writeheader()
+        w.writerows(checks)
+    _report(out, level, checks, figs, wall)
+    return checks
+
+
+def _report(out, level, checks, figs, wall) -> None:
+
+    npass = sum(c["pass"] for c in checks)
+    lines = [f"# detsph verification report ({level})", "",
+             f"detsph {__version__}; {npass} of {len(checks)} checks pass; wall time "
+             f"{wall:.0f} s.", "",
+             "Every check compares detsph with a reference independent of the code; the bound "
+             "is the acceptance threshold.", "",
+             "| group | check | value | bound | result | reference | source |",
+             "|---|---|---|---|---|---|---|"]
+    for c in checks:
+        lines.append(f"| {c['group']} | {c['check']} | {c['value']:.5g} | {c['bound']} | "
+                     f"{'pass' if c['pass'] else '**FAIL**'} | {c['reference']} | "
+                     f"{c['source']} |")
+    lines.append("")
+    for f in figs:
+        lines.append(f"![{f}]({f})")
+    (out / "report.md").write_text("\n".join(lines) + "\n")

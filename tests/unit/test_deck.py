@@ -1,0 +1,102 @@
+"""Deck loading: units converted at load, overrides, and clear errors that name key and line."""
+
+import copy
+import tomllib
+
+import pytest
+
+from detsph import DeckError, load_deck
+from detsph.deck import apply_overrides, find_deck, problem_from_dict
+from detsph.units import UnitError, parse_quantity
+
+P1 = find_deck("p1")
+
+
+def test_units_convert_to_internal():
+    assert parse_quantity("6 cm", "length") == 60.0
+    assert parse_quantity("7.53 km/s", "velocity") == 7.53
+    assert parse_quantity("0.1 cm/us", "velocity") == pytest.approx(1.0)
+    assert parse_quantity("0.271832 Mbar", "pressure") == pytest.approx(27.1832)
+    assert parse_quantity("1900 kg/m3", "density") == pytest.approx(1.9)
+    with pytest.raises(UnitError, match="no unit"):
+        parse_quantity(6, "length")
+    with pytest.raises(UnitError, match="is a time unit"):
+        parse_quantity("3 us", "length")
+
+
+def test_p1_deck_is_in_internal_units():
+    prob = load_deck("p1")
+    assert prob.domain.x == (0.0, 60.0)
+    assert prob.domain.dx == pytest.approx(0.02)
+    assert prob.domain.y == (0.0, pytest.approx(0.08))
+    assert prob.materials["he"].burn.D == 7.53
+    assert prob.output.times == (1.5, 3.0)
+
+
+def test_overrides():
+    prob = load_deck("p1", ["resolution.n=300", "boundary.left=free", "sph.variable_h=true"])
+    assert prob.domain.dx == pytest.approx(0.2)
+    assert prob.boundary.left == "free" and prob.sph.variable_h
+    d = apply_overrides({"regions": [{"material": "a"}]}, ["regions.0.material=b"])
+    assert d["regions"][0]["material"] == "b"
+
+
+def _deck():
+    with open(P1, "rb") as f:
+        return tomllib.load(f)
+
+
+BAD = [
+    (["resolution.n=0"], r"\[resolution.n\].*positive"),
+    (["resolution.nn=3"], r"unknown key 'nn'; did you mean 'n'"),
+    (["boundary.left=wal"], r"did you mean 'wall'"),
+    (["time.end=3"], r"\[time.end\].*no unit"),
+    (["time.end='3 mm'"], r"'mm' is a length unit"),
+    (["materials.he.from=he-p2"], r"unknown material 'he-p2'.*did you mean 'he-p1'"),
+    (["regions.0.material=steel"], r"\[regions.0.material\].*expected one of he"),
+    (["regions.0.x=['0 cm', '7 cm']"], r"outside the domain"),
+    (["detonators.0.type=point", "detonators.0.point=['-5 cm', '0 cm']"],
+     r"not in or on an explosive region"),
+    (["output.times=['4 us']"], r"outside the run"),
+    (["sph.variable_h=1"], r"expected true or false"),
+    (["time.cfl=2"], r"CFL number above 1"),
+    (["regions.0.density='-1 g/cm3'"], r"\[regions.0.density\].*must be positive"),
+    (["resolution.n=-300"], r"\[resolution.n\] = -300: must be positive"),
+    (["sph.h_factor=9"], r"\[sph.h_factor\] = 9: use 0.8 <= h/dx <= 4"),
+    (["regions.0.x=['3 cm', '3 cm']"], r"\[regions.0.x\].*need min < max"),
+    (["domain.x=['0 cm']"], r"\[domain.x\].*expected a list of two length values"),
+    (["sph.energy=pv"], r"\[sph.energy\].*expected one of paper, pdv"),
+    # "²".isdigit() is true but it is no index (found by the hypothesis test)
+    (["problem.²=1"], r"\[problem.²\] unknown key"),
+    (["regions.²=1"], r"'²' is not an index"),
+]
+
+
+@pytest.mark.parametrize(("sets", "pattern"), BAD)
+def test_bad_input_gives_deck_error(sets, pattern):
+    with pytest.raises(DeckError, match=pattern):
+        load_deck(P1, sets)
+
+
+def test_error_names_file_and_line():
+    with pytest.raises(DeckError) as exc:
+        load_deck(P1, ["boundary.left=wal"])
+    line = next(n for n, s in enumerate(P1.read_text().splitlines(), 1)
+                if s.startswith("left"))
+    assert f"{P1}:{line}:" in str(exc.value)
+
+
+def test_missing_sections_and_overlaps():
+    d = _deck()
+    del d["time"]
+    with pytest.raises(DeckError, match=r"\[time\] missing section"):
+        problem_from_dict(d)
+    d = _deck()
+    d["regions"].append(copy.deepcopy(d["regions"][0]))
+    d["regions"][1]["name"] = "again"
+    with pytest.raises(DeckError, match="overlaps"):
+        problem_from_dict(d)
+    d = _deck()
+    del d["detonators"]
+    with pytest.raises(DeckError, match="programmed burn but no detonator"):
+        problem_from_dict(d)

@@ -1,0 +1,100 @@
+"""The cell-linked Verlet list against an O(N^2) search, with ghost images (periodic, walls)."""
+
+import numpy as np
+import pytest
+
+from detsph import neighbors
+from detsph.boundaries import GhostMap
+from detsph.problem import Boundaries, Domain
+
+
+def _images_brute(x, h, skin, L):
+    """Reference: neighbours of each particle over all 9 periodic images, as (j, shift) pairs."""
+    out = []
+    n = len(x)
+    for i in range(n):
+        s = set()
+        for sx in (-1, 0, 1):
+            for sy in (-1, 0, 1):
+                d = x[i] - (x + np.array([sx * L[0], sy * L[1]]))
+                r = np.hypot(d[:, 0], d[:, 1])
+                rc = 2 * np.maximum(h[i], h) + skin
+                for j in np.nonzero(r < rc)[0]:
+                    if not (j == i and sx == 0 and sy == 0):
+                        s.add((int(j), sx, sy))
+        out.append(s)
+    return out
+
+
+@pytest.mark.parametrize("variable", [False, True])
+def test_random_particles_match_brute_force(variable):
+    rng = np.random.default_rng(7)
+    n = 600
+    x = rng.random((n, 2)) * np.array([2.0, 1.0])
+    h = np.full(n, 0.05) if not variable else 0.03 + 0.04 * rng.random(n)
+    offsets, nbr = neighbors.build(x, h, n, 0.01)
+    ref = neighbors.brute_force(x, h, n, 0.01)
+    for i in range(n):
+        got = nbr[offsets[i]:offsets[i + 1]]
+        assert len(got) == len(set(got.tolist()))
+        assert set(got.tolist()) == ref[i]
+
+
+def test_periodic_images_complete():
+    """With periodic x and y, list + ghost map give exactly the minimum-image neighbours."""
+    rng = np.random.default_rng(3)
+    n = 400
+    L = (1.0, 0.6)
+    x = rng.random((n, 2)) * np.array(L)
+    h = np.full(n, 0.04)
+    skin = 0.012
+    gm = GhostMap(Domain(x=(0.0, L[0]), y=(0.0, L[1]), dx=0.02),
+                  Boundaries(left="periodic", right="periodic", bottom="periodic",
+                             top="periodic"))
+    src, sign, off = gm.generate(x, 2 * 0.04 + skin)
+    xa = np.concatenate([x, sign * x[src] + off])
+    ha = np.concatenate([h, h[src]])
+    offsets, nbr = neighbors.build(xa, ha, n, skin)
+    ref = _images_brute(x, h, skin, L)
+    for i in range(n):
+        got = set()
+        for j in nbr[offsets[i]:offsets[i + 1]]:
+            if j < n:
+                got.add((int(j), 0, 0))
+            else:
+                k = j - n
+                shift = np.rint(off[k] / np.array(L)).astype(int)
+                got.add((int(src[k]), int(shift[0]), int(shift[1])))
+        assert got == ref[i]
+
+
+def test_wall_ghosts_are_mirror_images():
+    rng = np.random.default_rng(5)
+    x = rng.random((300, 2))
+    gm = GhostMap(Domain(x=(0.0, 1.0), y=(0.0, 1.0), dx=0.02),
+                  Boundaries(left="wall", right="free", bottom="symmetry", top="free"))
+    src, sign, off = gm.generate(x, 0.1)
+    g = sign * x[src] + off
+    left = (x[:, 0] < 0.1).sum()
+    bottom = (x[:, 1] < 0.1).sum()
+    corner = ((x[:, 0] < 0.1) & (x[:, 1] < 0.1)).sum()
+    assert len(src) == left + bottom + corner
+    assert np.all((g[:, 0] < 0) | (g[:, 1] < 0))
+    # each ghost is the reflection of its source across x = 0 and/or y = 0
+    assert np.allclose(np.abs(g), x[src])
+
+
+def test_rebuild_criterion_is_conservative():
+    """After moves below the skin criterion no pair within 2h is missing from the old list."""
+    rng = np.random.default_rng(11)
+    n = 500
+    x0 = rng.random((n, 2))
+    h = np.full(n, 0.03)
+    skin = 0.02
+    offsets, nbr = neighbors.build(x0, h, n, skin)
+    x = x0 + rng.normal(scale=1.0, size=(n, 2)) * 0.004
+    x = np.where(np.linalg.norm(x - x0, axis=1)[:, None] < 0.0099, x, x0)
+    assert not neighbors.needs_rebuild(x, x0, h, h, skin)
+    ref = neighbors.brute_force(x, h, n, 0.0)
+    for i in range(n):
+        assert ref[i] <= set(nbr[offsets[i]:offsets[i + 1]].tolist())

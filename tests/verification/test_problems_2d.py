@@ -1,0 +1,152 @@
+"""Problems 3-6 (docs/method.md §7): the decks load with the paper's layouts, the material sets
+of section 6 behave as their sources say, and the outcome measures (front tracking, steady
+detonation, dead zones) give the exact answer on cases where it is known."""
+
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from detsph import Simulation, materials
+from detsph.analysis import detonation2d as d2
+from detsph.deck import load_deck, problem_from_dict
+from detsph.geometry import build_particles
+from detsph.reference.hugoniot import cj_state, eos_functions, shock_state
+from detsph.workflows.problems2d import AXIS_BAND, FrontMonitor
+
+
+@pytest.mark.parametrize(("deck", "count", "regions"), [
+    # P3 run 1: booster 7.5 x 10 mm + sample 30 x 25 mm at dx = 0.1 mm
+    ("p3", 75 * 100 + 300 * 250, ("booster", "sample")),
+    # P4, Delta = 0.1 cm: foam 5 mm, plate 1 mm, sample 15 mm, all 20 mm wide
+    ("p4", (50 + 10 + 150) * 200, ("foam", "plate", "sample")),
+    ("p5", (20 + 150) * 200, ("plate", "sample")),
+    ("p6", (50 * 50 + 50 * 150 + 40 * 200 + 300 * 200), ("booster", "foam", "damper", "sample")),
+])
+def test_decks_have_the_paper_layout(deck, count, regions):
+    prob = load_deck(deck)
+    assert tuple(r.name for r in prob.regions) == regions
+    assert prob.boundary.bottom == "symmetry"
+    assert prob.domain.dx == pytest.approx(0.1)
+    assert prob.sph.h_factor * prob.domain.dx == pytest.approx(0.133)  # h = 0.0133 cm
+    parts = build_particles(prob)
+    assert parts.n == count
+
+
+def test_p3_run2_resolution():
+    prob = load_deck("p3", ["resolution.dx='0.005 cm'", "sph.h_factor=1.31"])
+    assert prob.sph.h_factor * prob.domain.dx == pytest.approx(0.0655)  # h = 0.00655 cm
+
+
+def test_hmx_tatb_products_lie_between_their_parents():
+    """The interpolated PBX 9503-like products: CJ state between LX-17 and LX-10's."""
+    out = {}
+    for name, q in (("lx17-products", 3.622), ("hmx-tatb-products", 7.6 / 1.89),
+                    ("lx10-products", 5.576)):
+        m = materials.get(name)
+        p, c = eos_functions(m)
+        out[name] = cj_state(p, c, m.rho0, q)
+    lo, mid, hi = out["lx17-products"], out["hmx-tatb-products"], out["lx10-products"]
+    assert lo.p < mid.p < hi.p and lo.D < mid.D < hi.D
+    assert mid.D == pytest.approx(materials.get("hmx-tatb-mk").burn.D, rel=0.01)
+
+
+def test_hmx_tatb_reactant_hugoniot_between_parents():
+    us = {}
+    for name in ("lx17-reactant", "hmx-tatb-reactant", "hmx-reactant"):
+        m = materials.get(name)
+        p, _ = eos_functions(m)
+        us[name] = shock_state(p, m.rho0, 1.0).D
+    # interpolation at HMX fraction 0.2 between a TATB fit and HMX: within the parents
+    assert min(us["lx17-reactant"], us["hmx-reactant"]) - 0.02 < us["hmx-tatb-reactant"] \
+        < max(us["lx17-reactant"], us["hmx-reactant"]) + 0.02
+
+
+@pytest.mark.parametrize("name", ["petn-1.525", "hmx-pb", "hmx-mk-1.883", "hmx-tatb-mk"])
+def test_unreacted_explosive_is_at_rest(name):
+    """An unlit or unshocked explosive carries no pressure at (rho0, e = 0)."""
+    m = materials.get(name)
+    assert abs(float(materials.pressure(m, np.array([m.rho0]), np.array([0.0]), 1.0)[0])) < 0.01
+
+
+def test_front_monitor_and_steadiness_on_a_programmed_burn():
+    """A plane programmed-burn detonation in PETN 1.525 runs at exactly D = 7.61 km/s: the
+    axis reaction front tracked at every step, and the steady-detonation test, must say so."""
+    deck = {
+        "time": {"end": "1 us", "cfl": 0.3},
+        "resolution": {"dx": "0.1 mm"},
+        "domain": {"x": ["0 mm", "9 mm"], "y": ["0 mm", "1.5 mm"]},
+        "boundary": {"left": "free", "right": "free", "bottom": "symmetry", "top": "free"},
+        "sph": {"alpha": 1.0, "beta": 1.0, "h_factor": 1.33, "energy": "pdv"},
+        "output": {"every": "0.25 us"},
+        "materials": {"sample": {"from": "petn-1.525"}},
+        "regions": [{"material": "sample"}],
+        "detonators": [{"type": "plane", "point": ["0 mm", "0 mm"], "normal": [1.0, 0.0],
+                        "time": "0 us"}],
+    }
+    prob = problem_from_dict(deck)
+    mon = FrontMonitor(0, every=1)
+    Simulation(prob).run(None, progress=False, monitor=mon)
+    h = mon.array()
+    st = d2.steadiness(h[:, 0], h[:, 1], 7.61)
+    assert st.steady and st.speed == pytest.approx(7.61, rel=0.02), st
+    late = h[:, 0] > 0.3
+    assert np.all(np.abs(h[late, 1] - 7.61 * h[late, 0]) < 2 * 0.1)  # within 2 dx of D t
+    assert h[-1, 3] == pytest.approx(min(1.0, 7.61 * 1.0 / 9.0), abs=0.03)  # burned mass
+
+
+def test_steadiness_rejects_a_dying_front():
+    t = np.linspace(0, 3, 301)
+    steady = np.minimum(8.8 * t, 15.0)
+    dying = 8.8 * 0.5 * (1 - np.exp(-2 * t))  # decelerates to rest at 2.2 mm
+    s1 = d2.steadiness(t, steady, 8.82)
+    assert s1.steady and s1.speed == pytest.approx(8.8, rel=0.01)
+    s2 = d2.steadiness(t, dying, 8.82)
+    assert not s2.steady and s2.run < 5.0
+    late_decay = np.where(t < 1, 8.8 * t, 8.8 + 4.0 * (t - 1))  # slows to 4 km/s at 8.8 mm
+    assert not d2.steadiness(t, late_decay, 8.82).steady
+
+
+def test_dead_zone_and_fronts_on_a_constructed_field():
+    """A 10 x 10 mm acceptor burned except a 2 x 3 mm block shocked 1 us ago: dead zone 6 mm^2
+    (the unshocked and the freshly shocked do not count); fronts at the known positions."""
+    dx = 0.1
+    g = (np.arange(100) + 0.5) * dx
+    x, y = [a.ravel() for a in np.meshgrid(g, g, indexing="ij")]
+    n = x.size
+    W = np.where(x < 6.0, 0.0, 1.0)
+    dead = (x > 1.0) & (x < 3.0) & (y > 4.0) & (y < 7.0)
+    W[dead] = 1.0
+    t_shock = np.where(x < 7.0, 0.5, np.inf)
+    t_shock[(x >= 6.0) & (x < 7.0)] = 1.45  # freshly shocked ahead of the front: not dead
+    p = np.where(x < 7.0, 10.0, 0.0)
+    snap = SimpleNamespace(x=np.column_stack([x, y]), W=W, p=p, t=1.5, t_shock=t_shock,
+                           material=np.zeros(n, int), mass=np.full(n, 0.01))
+    assert d2.dead_zone_area(snap, 0, dx * dx) == pytest.approx(6.0, rel=1e-9)
+    assert d2.reaction_front(snap, 0, AXIS_BAND) == pytest.approx(5.95)
+    assert d2.shock_front(snap, 0, AXIS_BAND) == pytest.approx(6.95)
+    assert d2.burned_fraction(snap, 0) == pytest.approx(0.6 - 0.06)
+    yc, xd, xs = d2.front_curves(snap, 0, 0.5)
+    assert np.allclose(xd, 5.95) and np.allclose(xs, 6.95) and yc.size == 20
+
+
+def test_study_writes_outcomes_and_figures(tmp_path):
+    """`detsph study p5` at a coarse lattice and a short time: the outcome table has the
+    issue's columns, the shock leads the detonation front, the burned fraction is a fraction
+    and the figures are written."""
+    import csv
+
+    from detsph.workflows.problems2d import study_2d
+
+    study_2d("p5", tmp_path, ["resolution.dx='0.05 cm'", "time.end='1 us'",
+                              "output.every='0.25 us'"], progress=False, variants=["delta=0.2"])
+    with (tmp_path / "outcomes.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    assert list(rows[0])[:7] == ["variant", "steady_detonation", "burned_fraction",
+                                 "front_speed_kms", "dead_zone_mm2", "particles", "wall_s"]
+    assert rows[0]["variant"] == "delta=0.2" and int(rows[0]["particles"]) == (4 + 30) * 40
+    assert 0.0 <= float(rows[0]["burned_fraction"]) <= 1.0
+    h = np.loadtxt(tmp_path / "delta_0.2" / "front_history.csv", delimiter=",", skiprows=1)
+    both = np.isfinite(h[:, 1]) & np.isfinite(h[:, 2])
+    assert np.all(np.diff(h[:, 0]) > 0) and np.all(h[both, 2] >= h[both, 1] - 0.05)
+    assert (tmp_path / "history.png").is_file() and (tmp_path / "delta_0.2_W_t1.png").is_file()
