@@ -120,16 +120,6 @@ def apply_overrides(deck: dict, overrides: list[str]) -> dict:
     return deck
 
 
-def _deep_merge(base: dict, over: dict) -> dict:
-    """``base`` with ``over`` laid on top, tables merged key by key (a deck may change one EOS
-    constant of a shipped material)."""
-    out = dict(base)
-    for k, v in over.items():
-        out[k] = _deep_merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k),
-                                                                               dict) else v
-    return out
-
-
 def find_deck(name: str | Path) -> Path:
     """A deck path, or a shipped problem by name or prefix (``p1`` -> p1_plane_detonation.toml)."""
     p = Path(name)
@@ -276,14 +266,7 @@ def problem_from_dict(deck: dict, source: str = "<deck>", text: str = "") -> Pro
     for mname, table in mt.items():
         if not isinstance(table, dict):
             raise ctx.error(["materials", mname], "expected a table")
-        merged = dict(table)
-        if "from" in table:
-            try:
-                base = materials_pkg.load_table(str(table["from"]))
-            except DeckError as exc:
-                raise ctx.error(["materials", mname, "from"], str(exc)) from None
-            merged = _deep_merge(base, {k: v for k, v in table.items() if k != "from"})
-        mats[mname] = materials_pkg.from_table(mname, merged, ctx, ["materials", mname])
+        mats[mname] = materials_pkg.from_table(mname, table, ctx, ["materials", mname])
 
     regs = deck.get("regions")
     if not isinstance(regs, list) or not regs:

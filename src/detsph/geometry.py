@@ -218,12 +218,12 @@ def build_particles(problem: Problem) -> Particles:
         ))
     cat = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
     n = cat["rho"].shape[0]
-    p = Particles(
-        x=cat["x"], v=cat["v"], rho=cat["rho"], e=cat["e"], mass=cat["mass"],
-        h=cat["h0"].copy(), h0=cat["h0"], rho_ref=cat["rho"].copy(),
-        material=cat["material"], W=cat["W"], t_light=np.full(n, np.inf),
-        id=np.arange(n, dtype=np.int64), p=np.zeros(n), c=np.zeros(n),
-        aux=np.column_stack([np.ones(n), cat["e"].copy()]), p_front=np.zeros(n),
-        t_shock=np.full(n, np.inf),
-    )
+    p = Particles.empty(n)  # every other field at its FIELDS fill value
+    for k, v in cat.items():
+        getattr(p, k)[:] = v
+    p.h[:] = p.h0
+    p.rho_ref[:] = p.rho
+    p.id[:] = np.arange(n)
+    p.aux[:, 0] = 1.0  # mixture warm start: all reactant volume, reactant energy = e
+    p.aux[:, 1] = p.e
     return p

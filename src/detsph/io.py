@@ -245,7 +245,10 @@ def _write_datasets(
     f.attrs["format"] = _FORMAT_NAME
     f.attrs["format_version"] = np.int64(_FORMAT_VERSION)
     for name, arr in arrays.items():
-        f.create_dataset(name, data=arr)
+        ds = f.create_dataset(name, data=arr)
+        if name in FIELD:  # the unit and meaning of the particle field (particles.FIELDS)
+            ds.attrs["unit"] = FIELD[name].unit
+            ds.attrs["description"] = FIELD[name].description
     grp = f.create_group(_XDMF_GROUP)
     grp.attrs["description"] = "zero-padded (N, 3) copies of (N, 2) fields for ParaView"
     for name, arr in arrays.items():

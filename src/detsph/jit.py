@@ -4,8 +4,9 @@ Numba's on-disk cache checks only the source file of the function it caches.  A 
 inlines a callee from another file (``hydro.classic.rates`` inlines ``hydro.viscosity.monaghan``
 and the kernel functions; ``eos.update_state`` inlines every EOS) would silently run the old
 callee after that file is edited.  detsph therefore keys its cache directory by a digest of
-the text of every source file that holds a compiled function: any edit to any kernel file gives
-a fresh directory and everything is compiled again, so a stale callee can never run.
+the text of every source file of the package (kernels, their callees and the constants they
+freeze, such as ``eos.common.T0``): any edit gives a fresh directory and everything is compiled
+again, so stale code can never run.
 
 The switch, read once at import (environment variables):
 
@@ -15,18 +16,21 @@ The switch, read once at import (environment variables):
 
 Old ``numba-*`` folders of earlier source versions can be deleted at any time.  Only detsph's
 own functions use this location; other Numba code in the process keeps Numba's default.
-Should the Numba internals that locate a cache change, caching is switched off rather than
-risk a stale cache (:data:`CACHE` says which is in force).
+Caching is switched off rather than risk a stale cache (:data:`CACHE` says which is in force)
+when the folder cannot be written, when ``NUMBA_CACHE_LOCATOR_CLASSES`` replaces Numba's
+locators, or when the Numba internals that locate a cache have changed.
 """
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import os
 from pathlib import Path
 
 import numba
 from numba import prange
+from numba.core import caching
 
 __all__ = ["CACHE", "CACHE_DIR", "njit", "prange", "source_digest"]
 
@@ -34,30 +38,35 @@ PACKAGE = Path(__file__).resolve().parent
 
 
 def source_digest() -> str:
-    """SHA-256 (first 16 hex digits) over the path and text of every detsph source file that
-    holds a compiled function (a file that uses ``njit``)."""
+    """SHA-256 (first 16 hex digits) over the path and text of every source file of the
+    package.  It keys the kernel cache, and the run manifests record it (run reuse)."""
     h = hashlib.sha256()
     for path in sorted(PACKAGE.rglob("*.py")):
-        text = path.read_bytes()
-        if b"njit" in text:
-            h.update(str(path.relative_to(PACKAGE)).encode())
-            h.update(text)
+        h.update(path.relative_to(PACKAGE).as_posix().encode())
+        h.update(path.read_bytes())
     return h.hexdigest()[:16]
 
 
 def _base() -> Path:
     if os.environ.get("DETSPH_CACHE_DIR"):
-        return Path(os.environ["DETSPH_CACHE_DIR"])
+        return Path(os.environ["DETSPH_CACHE_DIR"]).expanduser().resolve()
     xdg = os.environ.get("XDG_CACHE_HOME")
-    return (Path(xdg) if xdg else Path.home() / ".cache") / "detsph"
+    return ((Path(xdg) if xdg else Path.home() / ".cache") / "detsph").resolve()
+
+
+def _writable(folder: Path) -> bool:
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        probe = folder / f".probe-{os.getpid()}"
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError:
+        return False
+    return True
 
 
 def _install_locator(cache_dir: Path) -> bool:
     """Register a cache locator that sends detsph's functions (only) to ``cache_dir``."""
-    try:
-        from numba.core import caching
-    except ImportError:  # pragma: no cover - numba without the caching module
-        return False
     base = getattr(caching, "UserProvidedCacheLocator", None) or \
         getattr(caching, "_UserProvidedCacheLocator", None)
     impl = getattr(caching, "CacheImpl", None) or getattr(caching, "_CacheImpl", None)
@@ -80,10 +89,10 @@ def _install_locator(cache_dir: Path) -> bool:
             except ValueError:
                 return None
             self = cls(py_func, py_file)
-            try:
+            # never fall through to Numba's in-tree cache (it would not see edited callees):
+            # if this folder cannot be made, Numba warns and compiles without caching
+            with contextlib.suppress(OSError):
                 self.ensure_cache_path()
-            except OSError:
-                return None
             return self
 
     if not any(c.__name__ == "DetsphCacheLocator" for c in impl._locator_classes):
@@ -94,9 +103,11 @@ def _install_locator(cache_dir: Path) -> bool:
 CACHE_DIR: Path | None = None
 CACHE = os.environ.get("DETSPH_NUMBA_CACHE", "1").strip().lower() not in ("0", "false", "no",
                                                                          "off")
+if CACHE and os.environ.get("NUMBA_CACHE_LOCATOR_CLASSES"):
+    CACHE = False
 if CACHE:
     CACHE_DIR = _base() / f"numba-{source_digest()}"
-    CACHE = _install_locator(CACHE_DIR)
+    CACHE = _writable(CACHE_DIR) and _install_locator(CACHE_DIR)
     if not CACHE:
         CACHE_DIR = None
 

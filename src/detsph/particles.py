@@ -1,12 +1,13 @@
 """Structure-of-arrays particle store and the one registry of particle fields, ``FIELDS``.
 
-Every per-particle array is described once, by a :class:`Field` (name, shape per particle,
-dtype, unit, meaning, and whether it goes into snapshots and checkpoints).  The registry feeds
-:class:`Particles` (storage, reordering, copies), the snapshot writer and the XDMF index
-(``detsph.io``: the fields with ``snapshot``, their on-disk dtype and whether they are
-required), the checkpoints (the fields with ``checkpoint``) and the readers
+Every per-particle array is described once, by a :class:`Field` (name, width, dtype, unit,
+meaning, initial value, and whether it goes into snapshots and checkpoints).  The registry
+feeds :class:`Particles` (storage, initial values, reordering, copies), the snapshots
+(``Particles.output_fields``: the fields with ``snapshot``; ``detsph.io`` checks the
+``required`` ones with their width and dtype, and stores each field's ``unit`` as an HDF5
+attribute), the checkpoints (the fields with ``checkpoint``) and the readers
 (``detsph.io.Snapshot``).  Arrays are float64 unless told, particle index first; ``x`` and
-``v`` are (N, 2).
+``v`` are (N, 2).  A new field is one entry here, plus the code that computes it.
 """
 
 from __future__ import annotations
@@ -18,8 +19,8 @@ import numpy as np
 
 @dataclass(frozen=True)
 class Field:
-    """One per-particle array.  ``width`` 1: shape (N,), 2: (N, 2); ``file_dtype`` is the
-    dtype in snapshot files; ``required`` fields must be in every snapshot."""
+    """One per-particle array.  ``width`` 1: shape (N,), 2: (N, 2); ``fill``: its value in a
+    new particle set; ``required`` fields must be in every snapshot."""
 
     name: str
     width: int
@@ -29,10 +30,11 @@ class Field:
     snapshot: bool = True
     checkpoint: bool = True
     required: bool = False
-    file_dtype: type | None = None
+    fill: float = 0.0
 
     def empty(self, n: int) -> np.ndarray:
-        return np.zeros((n,) if self.width == 1 else (n, self.width), dtype=self.dtype)
+        """n values of this field, set to ``fill``."""
+        return np.full((n,) if self.width == 1 else (n, self.width), self.fill, dtype=self.dtype)
 
 
 F8, I4, I8 = np.float64, np.int32, np.int64
@@ -47,14 +49,17 @@ FIELDS: tuple[Field, ...] = (
     Field("e", 1, F8, "kJ/g", "specific internal energy", required=True),
     Field("W", 1, F8, "1", "reactant mass fraction (1 unreacted, 0 burnt; 0 for inert)",
           required=True),
-    Field("mass", 1, F8, "g/mm", "particle mass per unit depth", required=True),
+    Field("mass", 1, F8, "g/cm^3*mm^2", "particle mass per unit depth (rho dx^2)",
+          required=True),
     Field("h", 1, F8, "mm", "smoothing length", required=True),
     Field("material", 1, I4, "1", "material index into material_names", required=True),
     Field("id", 1, I8, "1", "particle id (survives reordering)", required=True),
     Field("c", 1, F8, "km/s", "sound speed"),
-    Field("t_light", 1, F8, "us", "programmed-burn lighting time (+inf: never lit)"),
+    Field("t_light", 1, F8, "us", "programmed-burn lighting time (+inf: never lit)",
+          fill=np.inf),
     Field("p_front", 1, F8, "GPa", "MK-R front pressure memory"),
-    Field("t_shock", 1, F8, "us", "MK-R shock arrival time (+inf: not yet shocked)"),
+    Field("t_shock", 1, F8, "us", "MK-R shock arrival time (+inf: not yet shocked)",
+          fill=np.inf),
     Field("h0", 1, F8, "mm", "smallest smoothing length, h_factor dx", snapshot=False),
     Field("rho_ref", 1, F8, "g/cm^3", "initial density (variable-h rule, torn-particle floor)",
           snapshot=False),
@@ -86,7 +91,7 @@ class Particles:
 
     @classmethod
     def empty(cls, n: int) -> Particles:
-        """n particles with every field zero."""
+        """n particles with every field at its ``fill`` value (0 unless told)."""
         return cls(**{f.name: f.empty(n) for f in FIELDS})
 
     @property

@@ -3,6 +3,7 @@ particle field maps."""
 
 from __future__ import annotations
 
+import csv
 from pathlib import Path
 
 import matplotlib
@@ -64,8 +65,6 @@ def field_map(snap, field: str, path: Path, title: str = "", fronts=(), grey=Non
 
 def reference_fits(names=None) -> list[dict]:
     """Rows of the shipped experimental Pop-plot fits (``detsph/data/popplot_fits.csv``)."""
-    import csv
-
     path = Path(__file__).parent / "data" / "popplot_fits.csv"
     with path.open() as f:
         rows = list(csv.DictReader(f))

@@ -85,8 +85,8 @@ class Detonator:
     ``time`` (us)."""
 
     type: str
+    point: tuple[float, float]
     time: float = 0.0
-    point: tuple[float, float] = (0.0, 0.0)
     normal: tuple[float, float] = (1.0, 0.0)
     end: tuple[float, float] | None = None
 

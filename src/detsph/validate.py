@@ -166,6 +166,16 @@ def choice(ctx: Where, table: dict, key: str, choices, path: list[str], default=
     return v
 
 
+def deep_merge(base: dict, over: dict) -> dict:
+    """``base`` with ``over`` laid on top, tables merged key by key (a deck may change one EOS
+    constant of a shipped material, or of one phase of a reacting explosive)."""
+    out = dict(base)
+    for k, v in over.items():
+        out[k] = deep_merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k),
+                                                                              dict) else v
+    return out
+
+
 def flag(ctx: Where, table: dict, key: str, path: list[str], default: bool) -> bool:
     """true or false."""
     v = table.get(key, default)

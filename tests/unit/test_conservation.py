@@ -66,7 +66,7 @@ def test_energy_error_second_order_in_dt():
 
 
 def test_torn_particle_density_stays_positive():
-    """The density update of ``integrate.advance``: an ordinary step is the linear update; a
+    """The density update of ``solver.stepper.advance``: an ordinary step is the linear update; a
     step that would remove more than half the density (a particle torn off a free surface)
     integrates d ln rho/dt = drho/rho0 exactly, rho0 exp(dt drho/rho0) (the continuity
     equation at constant velocity divergence), floored at RHO_TORN rho_ref."""

@@ -4,6 +4,7 @@ import copy
 import tomllib
 
 import pytest
+import tomli_w
 
 from detsph import DeckError, load_deck
 from detsph.deck import apply_overrides, find_deck, problem_from_dict
@@ -100,3 +101,36 @@ def test_missing_sections_and_overlaps():
     del d["detonators"]
     with pytest.raises(DeckError, match="programmed burn but no detonator"):
         problem_from_dict(d)
+
+
+def test_a_deck_reaches_into_a_mixture_phase():
+    """A named phase is expanded before the deck's keys are laid on top: one constant of the
+    reactant of a reacting explosive can be changed from the deck or the command line."""
+    base = load_deck("p3")
+    prob = load_deck("p3", ["materials.sample.eos.reactant.eos.Cv='1.31 J/(g*K)'"])
+    r0, r1 = base.materials["sample"].reactant, prob.materials["sample"].reactant
+    assert r1.params["Cv"] == pytest.approx(1.31e-3) and r0.params["Cv"] == pytest.approx(1.306e-3)
+    assert {k: v for k, v in r1.params.items() if k != "Cv"} == \
+        {k: v for k, v in r0.params.items() if k != "Cv"}
+    with pytest.raises(DeckError, match=r"\[materials.sample.eos.reactant.eos.Cvv\].*'Cv'"):
+        load_deck("p3", ["materials.sample.eos.reactant.eos.Cvv=1"])
+    with pytest.raises(DeckError, match=r"\[materials.sample.eos.reactant\] unknown material"):
+        load_deck("p3", ["materials.sample.eos.reactant='nope'"])
+
+
+def test_resolved_deck_round_trips_with_inline_phases():
+    prob = load_deck("p3", ["materials.sample.eos.reactant.pmin='-0.1 GPa'"])
+    deck = tomllib.loads(tomli_w.dumps(prob.resolved_deck()))
+    again = problem_from_dict(deck)
+    for name, m in prob.materials.items():
+        a = again.materials[name]
+        assert (a.rho0, a.eos, a.params, a.pmin, a.burn) == (m.rho0, m.eos, m.params, m.pmin,
+                                                              m.burn)
+        for role in ("reactant", "products"):
+            pa, pm = getattr(a, role), getattr(m, role)
+            assert (pa is None) == (pm is None)
+            if pm is not None:
+                assert (pa.name, pa.params, pa.pmin) == (pm.name, pm.params, pm.pmin)
+    # a phase may also start from a library set inline
+    deck["materials"]["sample"]["eos"]["reactant"] = {"from": "lx17-reactant", "pmin": "-1 GPa"}
+    assert problem_from_dict(deck).materials["sample"].reactant.pmin == -1.0

@@ -16,22 +16,35 @@ def test_cache_is_on_and_keyed_by_the_source():
     assert jit.CACHE_DIR.name == f"numba-{jit.source_digest()}"
 
 
-def test_digest_changes_with_any_kernel_file(tmp_path, monkeypatch):
+def test_digest_changes_with_any_source_file(tmp_path, monkeypatch):
+    """A kernel, its callee, or a constants-only module frozen into compiled code (such as
+    ``eos/common.py``): any edit gives another cache folder."""
     pkg = tmp_path / "pkg"
     (pkg / "eos").mkdir(parents=True)
     (pkg / "eos" / "a.py").write_text("from ..jit import njit\n@njit\ndef f(x):\n    return x\n")
-    (pkg / "b.py").write_text("x = 1\n")
+    (pkg / "eos" / "common.py").write_text("T0 = 298.0\n")
     monkeypatch.setattr(jit, "PACKAGE", pkg)
     d0 = jit.source_digest()
-    (pkg / "b.py").write_text("x = 2\n")  # no compiled function there: same cache
     assert jit.source_digest() == d0
+    (pkg / "eos" / "common.py").write_text("T0 = 300.0\n")
+    d1 = jit.source_digest()
+    assert d1 != d0
     (pkg / "eos" / "a.py").write_text("from ..jit import njit\n@njit\ndef f(x):\n    return 2*x\n")
-    assert jit.source_digest() != d0
+    assert jit.source_digest() not in (d0, d1)
+
+
+def _policy(env):
+    code = "import detsph.jit as j; print(j.CACHE, j.CACHE_DIR)"
+    return subprocess.run([sys.executable, "-c", code], env={**os.environ, **env},
+                          capture_output=True, text=True, check=True).stdout.split()
+
+
+def test_unwritable_cache_folder_switches_caching_off(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("a file where the cache folder should be")
+    assert _policy({"DETSPH_CACHE_DIR": str(blocker)}) == ["False", "None"]
 
 
 def test_switch_off_compiles_in_memory():
-    code = "import detsph.jit as j; print(j.CACHE, j.CACHE_DIR)"
-    env = {**os.environ, "DETSPH_NUMBA_CACHE": "0"}
-    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
-                         check=True).stdout.split()
-    assert out == ["False", "None"]
+    assert _policy({"DETSPH_NUMBA_CACHE": "0"}) == ["False", "None"]
+    assert _policy({"NUMBA_CACHE_LOCATOR_CLASSES": "InTreeCacheLocator"}) == ["False", "None"]

@@ -15,7 +15,16 @@ import pytest
 import detsph
 from detsph import RunInterrupted
 
-FIELDS = ("x", "v", "rho", "p", "e", "W", "h", "id", "material", "t_light")
+FIELDS = ("x", "v", "rho", "p", "e", "W", "h", "id", "material", "t_light", "p_front", "t_shock")
+
+#: programmed burn (problem 1), and reactive MK-R kinetics (problem 2 with its front memory and
+#: the kinetics stage's burn-rate limiter, which the checkpoint must carry)
+RESTART_CASES = {
+    "p1": ("p1", ["resolution.n=200",
+                  "output.times=['0.5 us', '1 us', '1.5 us', '2 us', '2.5 us']"]),
+    "p2-mk": ("p2", ["resolution.n=200", "materials.he.from='tatb-mk'", "time.end='2 us'",
+                     "output.times=['0.5 us', '1 us', '1.5 us']"]),
+}
 
 
 def _same_runs(a, b):
@@ -27,10 +36,13 @@ def _same_runs(a, b):
             assert np.array_equal(sa[f], sb[f]), (sa.t, f)
 
 
-def test_restart_is_bit_for_bit(tmp_path):
-    sets = ["resolution.n=200", "output.times=['0.5 us', '1 us', '1.5 us', '2 us', '2.5 us']"]
-    detsph.Simulation(detsph.load_deck("p1", sets)).run(tmp_path / "full", progress=False)
-    sim = detsph.Simulation(detsph.load_deck("p1", sets))
+@pytest.mark.parametrize("case", RESTART_CASES)
+def test_restart_is_bit_for_bit(tmp_path, case):
+    deck, sets = RESTART_CASES[case]
+    full = detsph.Simulation(detsph.load_deck(deck, sets))
+    full.run(tmp_path / "full", progress=False)
+    assert full.step_count > 157
+    sim = detsph.Simulation(detsph.load_deck(deck, sets))
     advance = sim.advance
 
     def stop_after(t_target, _calls=[0]):  # noqa: B006 - a counter on purpose
@@ -43,10 +55,14 @@ def test_restart_is_bit_for_bit(tmp_path):
     with pytest.raises(RunInterrupted):
         sim.run(tmp_path / "split", progress=False)
     assert detsph.read_run(tmp_path / "split").manifest["status"].startswith("interrupted")
-    res = detsph.Simulation(detsph.load_deck("p1", sets)).run(tmp_path / "split",
+    res = detsph.Simulation(detsph.load_deck(deck, sets)).run(tmp_path / "split",
                                                               progress=False, restart=True)
     assert res.manifest["restarted_from_step"] == 157
     _same_runs(tmp_path / "full", tmp_path / "split")
+    man_full = detsph.read_run(tmp_path / "full").manifest
+    for key in ("steps", "energy_error", "limiter_counts", "neighbour_rebuilds", "eos_fallbacks",
+                "chemical_energy_released"):
+        assert res.manifest[key] == man_full[key], key
 
 
 KILL_N = int(os.environ.get("DETSPH_KILL_N", "600"))
@@ -62,19 +78,29 @@ KILLS = int(os.environ.get("DETSPH_KILLS", "3"))
 
 
 def test_sigkill_at_random_moments(tmp_path):
-    """Kill a real run KILLS times (3; set DETSPH_KILLS for a longer campaign) at random moments;
-    after each kill every snapshot on disk reads and the restart continues; the final result
-    equals an uninterrupted run bit for bit."""
+    """Kill a real run KILLS times (3; set DETSPH_KILLS for more) at random moments; after each
+    kill every snapshot on disk reads and the restart continues; the final result equals an
+    uninterrupted run bit for bit."""
+    _kill_campaign(tmp_path, KILLS, seed=2026)
+
+
+@pytest.mark.slow
+def test_sigkill_campaign(tmp_path):
+    """The long campaign (opt in with -m slow): 20 kills at random moments."""
+    _kill_campaign(tmp_path, 20, seed=7)
+
+
+def _kill_campaign(tmp_path, n_kills, seed):
     ref = tmp_path / "ref"
     subprocess.run(_cli_run(ref, n=KILL_N), check=True, capture_output=True, timeout=900)
     out = tmp_path / "killed"
-    rng = random.Random(2026)
+    rng = random.Random(seed)
     kills = 0
     restart = False
     while True:
         proc = subprocess.Popen(_cli_run(out, *(["--restart"] if restart else []), n=KILL_N),
                                 stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-        if kills < KILLS:
+        if kills < n_kills:
             # wait for the run to be stepping (imports and compilation done), then kill
             deadline = time.monotonic() + 300
             marker = out / "checkpoint.h5"
@@ -83,7 +109,7 @@ def test_sigkill_at_random_moments(tmp_path):
                     marker.exists() and marker.stat().st_mtime_ns != mtime):
                 time.sleep(0.02)
             time.sleep(rng.uniform(0.0, 0.6))
-        if proc.poll() is None and kills < KILLS:
+        if proc.poll() is None and kills < n_kills:
             proc.send_signal(signal.SIGKILL)
             proc.wait()
             kills += 1
@@ -96,7 +122,7 @@ def test_sigkill_at_random_moments(tmp_path):
         _, err = proc.communicate(timeout=600)
         assert proc.returncode == 0, err.decode()
         break
-    assert kills == KILLS
+    assert kills == n_kills
     _same_runs(ref, out)
 
 

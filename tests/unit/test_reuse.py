@@ -62,11 +62,14 @@ def test_study_reruns_when_a_material_file_changes(tmp_path, monkeypatch):
     assert len(calls) == 2
 
 
-def test_reuse_needs_the_same_version(tmp_path, monkeypatch):
+def test_reuse_needs_the_same_version_and_source(tmp_path, monkeypatch):
     prob = load_deck("p1", P1_TINY)
     Simulation(prob).run(tmp_path, progress=False)
     assert reuse.finished_run(tmp_path, prob) is not None
-    monkeypatch.setattr(reuse, "__version__", "0.0.0-other")
+    with monkeypatch.context() as m:
+        m.setattr(reuse, "__version__", "0.0.0-other")
+        assert reuse.finished_run(tmp_path, prob) is None
+    monkeypatch.setattr(reuse, "source_digest", lambda: "edited-source")
     assert reuse.finished_run(tmp_path, prob) is None
 
 

@@ -4,8 +4,8 @@ Staggered grid, von Neumann-Richtmyer quadratic + linear viscosity (c_q = 2, c_l
 midpoint predictor-corrector with the compatible energy update (measured order 2.00 in time,
 energy conserved to 1e-15).  Measured (2-core CPU):
 
-Sod (docs/method.md §8; regions as in ``tests/test_sod.py``, walls at both ends, t = 0.2), L1 over
-0.1 <= x <= 0.9 at the cell centres against ``sod_exact``:
+Sod (docs/method.md §8; regions as in ``tests/verification/test_sod.py``, walls at both ends,
+t = 0.2), L1 over 0.1 <= x <= 0.9 at the cell centres against ``sod_exact``:
     n = 100: rho 0.00698, u 0.01769, p 0.00763
     n = 200: rho 0.00352, u 0.00886, p 0.00377
     n = 400: rho 0.00175, u 0.00445, p 0.00185

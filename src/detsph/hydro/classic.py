@@ -6,7 +6,7 @@ For every real particle i, summing over its neighbours k (real or ghost):
     dU_i/dt   = - sum_k m_k (P_i/rho_i^2 + P_k/rho_k^2 + q_ik) grad_i W_ik             (3)
     dE_i/dt   = 1/2 sum_k m_k (P_i/rho_i^2 + P_k/rho_k^2 + q_ik) (U_i - U_k) . grad_i W_ik (4)
 
-with the Monaghan viscosity q_ik (``detsph.viscosity``) and the symmetrised cubic B-spline.
+with the Monaghan viscosity q_ik (``detsph.hydro.viscosity``) and the symmetrised cubic B-spline.
 The pair terms are antisymmetric, so momentum and total energy are conserved to round-off.
 With ``volume_form`` (an option beyond the paper) the continuity equation is
 drho_i/dt = rho_i sum_k (m_k/rho_k) (U_i - U_k) . grad_i W_ik, which, unlike (2), does not

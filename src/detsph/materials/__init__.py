@@ -17,7 +17,10 @@ inline with the same keys:
     Q = "3.64387 kJ/g"
 
 A reacting explosive has ``eos.type = "mixture"`` with ``reactant`` and ``products``: each the
-name of a shipped pure phase or an inline table of one.  The loaded :class:`~detsph.problem.
+name of a library pure phase or an inline table of one (which may itself start ``from`` a
+library set).  A deck may override one constant of a phase, e.g.
+``--set materials.he.eos.reactant.eos.Cv='1.31 J/(g*K)'``: the named phases are expanded into
+tables before the deck's keys are laid on top.  The loaded :class:`~detsph.problem.
 Material` carries ``table``: the material written in full, its phases inline, which is what a
 run's ``deck.toml`` records, so a run folder alone reproduces the run.
 
@@ -38,12 +41,15 @@ from ..burn import kinetics
 from ..errors import DeckError
 from ..problem import BurnSpec, Material, default_of
 from ..solver.tables import material_state
-from ..validate import Where, check_keys, did_you_mean, quantity, value
+from ..validate import Where, check_keys, deep_merge, did_you_mean, quantity, value
 
 HERE = Path(__file__).parent
 
 BURN_MODELS = ("programmed", *kinetics.MODULES)
-MATERIAL_KEYS = ("from", "name", "rho0", "eos", "burn", "pmin", "description", "source")
+MATERIAL_KEYS = ("from", "rho0", "eos", "burn", "pmin", "description", "source")
+#: a mixture phase given inline may carry the name it had in the library
+PHASE_KEYS = (*MATERIAL_KEYS, "name")
+PHASES = ("reactant", "products")
 
 __all__ = ["BURN_MODELS", "from_table", "get", "library", "load_table", "names",
            "pressure", "sound_speed", "state"]
@@ -73,9 +79,41 @@ def load_table(name: str) -> dict:
     path = _path(name)
     if path is None:
         raise DeckError(f"unknown material '{name}'{did_you_mean(name, names())}; "
-                        f"shipped: {', '.join(names())}")
+                        f"in the library: {', '.join(names())}")
     with path.open("rb") as f:
         return tomllib.load(f)
+
+
+def _library_table(ctx: Where, name, path: list[str]) -> dict:
+    if not isinstance(name, str):
+        raise ctx.error(path, f"= {name!r}: name a material set of the library")
+    try:
+        return load_table(name)
+    except DeckError as exc:
+        raise ctx.error(path, str(exc)) from None
+
+
+def resolve(table: dict, ctx: Where, path: list[str]) -> dict:
+    """The table with ``from`` resolved (the library set, this table's keys laid on top) and
+    a mixture's named phases expanded into their tables, so that a deck's keys can reach into
+    a phase."""
+    if "from" in table:
+        base = _with_phases(_library_table(ctx, table["from"], path + ["from"]), ctx, path)
+        table = deep_merge(base, {k: v for k, v in table.items() if k != "from"})
+    return _with_phases(table, ctx, path)
+
+
+def _with_phases(table: dict, ctx: Where, path: list[str]) -> dict:
+    eos_t = table.get("eos")
+    if not (isinstance(eos_t, dict) and eos_t.get("type") == "mixture"):
+        return table
+    eos_t = dict(eos_t)
+    for role in PHASES:
+        if isinstance(eos_t.get(role), str):
+            name = eos_t[role]
+            eos_t[role] = {"name": name,
+                           **_library_table(ctx, name, path + ["eos", role])}
+    return {**table, "eos": eos_t}
 
 
 def _where(name: str) -> Where:
@@ -84,17 +122,11 @@ def _where(name: str) -> Where:
 
 
 def _phase(ctx: Where, sub, path: list[str], parent: str) -> Material:
-    """A mixture phase: a library name or an inline table; a pure phase with a temperature."""
-    if isinstance(sub, str):
-        try:
-            table = load_table(sub)
-        except DeckError as exc:
-            raise ctx.error(path, str(exc)) from None
-        mat = from_table(sub, table, _where(sub), [])
-    elif isinstance(sub, dict):
-        mat = from_table(str(sub.get("name", f"{parent}.{path[-1]}")), sub, ctx, path)
-    else:
-        raise ctx.error(path, f"= {sub!r}: name a shipped material or give its table")
+    """A mixture phase (an inline table after ``resolve``); a pure phase with a temperature."""
+    if not isinstance(sub, dict):
+        raise ctx.error(path, f"= {sub!r}: name a library material or give its table")
+    name = str(sub.get("name", sub.get("from", f"{parent}.{path[-1]}")))
+    mat = from_table(name, sub, ctx, path, phase=True)
     if mat.eos in ("mixture", "polytropic"):
         raise ctx.error(path, f"'{mat.name}' must be a pure phase with a temperature "
                         "(mg_tait, mg_usup, jwl)")
@@ -102,12 +134,13 @@ def _phase(ctx: Where, sub, path: list[str], parent: str) -> Material:
 
 
 def from_table(name: str, table: dict, ctx: Where | None = None,
-               path: list[str] | None = None) -> Material:
-    """Build and validate a :class:`Material` from a TOML table; errors name ``ctx``'s file
-    and line and the key ``path`` of the table."""
+               path: list[str] | None = None, *, phase: bool = False) -> Material:
+    """Build and validate a :class:`Material` from a TOML table (``from`` and named phases
+    resolved first); errors name ``ctx``'s file and line and the key ``path`` of the table."""
     ctx = ctx or Where(f"material '{name}'")
     path = list(path or [])
-    check_keys(ctx, table, MATERIAL_KEYS, path)
+    check_keys(ctx, table, PHASE_KEYS if phase else MATERIAL_KEYS, path)
+    table = resolve(table, ctx, path)
     rho0 = quantity(ctx, table, "rho0", "density", path, positive=True)
     eos_t = table.get("eos")
     known = ", ".join(eos_pkg.ALL_KINDS)
@@ -121,8 +154,8 @@ def from_table(name: str, table: dict, ctx: Where | None = None,
     phases: dict[str, Material] = {}
     full_eos: dict = {"type": etype}
     if etype == "mixture":
-        check_keys(ctx, eos_t, ("type", "reactant", "products"), path + ["eos"])
-        for role in ("reactant", "products"):
+        check_keys(ctx, eos_t, ("type", *PHASES), path + ["eos"])
+        for role in PHASES:
             phases[role] = _phase(ctx, eos_t.get(role), path + ["eos", role], name)
             full_eos[role] = {"name": phases[role].name, **phases[role].table}
     else:

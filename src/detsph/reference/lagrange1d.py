@@ -167,7 +167,7 @@ def _advance(t, t_target, max_steps, xn, un, m, mn, rho, e, p, c, q, W, t_light,
              trigger, aux, bkind, bpar, p_front, t_shock, rate, has_kin, dw_max):
     """Advance the grid from t to t_target (exactly); returns (t, steps, chemical released).
 
-    Each step: programmed burn at t (``programmed.light``), the step size, then the
+    Each step: programmed burn at t (``programmed.light_serial``), the step size, then the
     predictor-corrector of the module docstring, then the reactive kinetics over the step at
     the new density (``burn.kinetics.react``, the SPH's driver).  State arrays are updated in
     place; p, c, q are left consistent with (rho, e, u) at the returned time.

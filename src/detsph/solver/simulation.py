@@ -1,4 +1,5 @@
-"""The time loop: burn, step, output cadence, checkpoints, signals, progress line, manifest.
+"""The run loop around the stepper (``solver.stepper``): output cadence, checkpoints, signals,
+progress line, manifest, instability diagnostics.
 
 ``Simulation(problem).run(out_dir)`` advances the problem to ``time.end``, shortening the step to
 land exactly on every output time, and writes (contract of ``detsph.io``)
@@ -45,6 +46,7 @@ from ..io import (
     write_manifest,
     write_text_atomic,
 )
+from ..jit import source_digest
 from ..particles import CHECKPOINT_FIELDS, Particles
 from ..problem import Problem
 from ..version import __version__
@@ -107,7 +109,7 @@ class Simulation:
         self.balance = EnergyBalance.start(*self.stepper.energy())
         self.n_snapshots = 0
         self.wall_before = 0.0  # wall time of earlier legs of a restarted run
-        self.limiter = self.stepper.limiter
+        self.limiter = "cfl"  # the limiter of the last step
         self._stop: int | None = None
 
     # ------------------------------------------------------------------ physics
@@ -231,7 +233,8 @@ class Simulation:
         writer = None
         out = Path(out_dir) if out_dir is not None else None
         man = {
-            "detsph_version": __version__, "problem": prob.name, "title": prob.title,
+            "detsph_version": __version__, "detsph_source": source_digest(),
+            "problem": prob.name, "title": prob.title,
             "deck": prob.source, "particles": self.particles.n,
             "particles_per_material": {m: int(np.sum(self.particles.material == k))
                                        for k, m in enumerate(self.material_names)},

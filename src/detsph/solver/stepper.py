@@ -29,6 +29,7 @@ does not change.
 from __future__ import annotations
 
 import math
+from abc import ABC, abstractmethod
 from dataclasses import dataclass
 
 import numpy as np
@@ -163,7 +164,31 @@ class Rates:
         self.vsig = np.zeros(n)
 
 
-class ClassicHydro(Stage):
+class HydroStage(Stage, ABC):
+    """What a hydro stage provides beyond the three verbs, for the other stages and the
+    stepper: ``drho`` (the density rate of its last evaluation, the kinetics' shock detector),
+    ``vsig`` (the signal speeds of its CFL vote), ``neighbours(i)`` (the real particles that
+    interact with i, for diagnostics), ``stats()`` (its counters for the manifest) and
+    ``smooth_initial_density()`` (the deck option ``sph.initial_density = "smoothed"``).
+    An RZ geometry, another scheme or a GPU backend is another subclass."""
+
+    name = "hydro"
+    drho: np.ndarray
+    vsig: np.ndarray
+
+    @abstractmethod
+    def neighbours(self, i: int) -> set[int]:
+        """The real particles interacting with particle i."""
+
+    def stats(self) -> dict:
+        return {}
+
+    @abstractmethod
+    def smooth_initial_density(self) -> None:
+        """Replace the deck densities by the smoothed SPH estimate."""
+
+
+class ClassicHydro(HydroStage):
     """The paper's SPH (docs/method.md §2; ``hydro.classic``) in planar 2D on the CPU:
     ghosts for walls, symmetry and periodic sides (``boundaries``), a Verlet list with a skin
     (``neighbors``), and the midpoint predictor-corrector
@@ -173,7 +198,6 @@ class ClassicHydro(Stage):
 
     (second order, two rate evaluations a step)."""
 
-    name = "hydro"
     #: the order of the rows of the ghost-filled scalar array ``sa``
     RHO, PRHO2, C, H, MASS = range(5)
 
@@ -300,6 +324,9 @@ class ClassicHydro(Stage):
     def vsig(self) -> np.ndarray:
         return self.f0.vsig
 
+    def stats(self) -> dict:
+        return {"ghosts": self.n_ghosts, "neighbour_rebuilds": self.rebuilds}
+
     # ------------------------------------------------------------------ restart
     def checkpoint(self):
         return ({"x_built": self.x_built, "h_built": self.h_built}, {"rebuilds": self.rebuilds})
@@ -355,7 +382,7 @@ class Kinetics(Stage):
 
     name = "kinetics"
 
-    def __init__(self, state: State, hydro: ClassicHydro):
+    def __init__(self, state: State, hydro: HydroStage):
         self.state, self.hydro = state, hydro
         self.burn_rate = np.zeros(state.p.n)  # |dW/dt| after the last kinetics update
 
@@ -381,9 +408,10 @@ class Kinetics(Stage):
         self.burn_rate = np.ascontiguousarray(arrays["burn_rate"])
 
 
-def make_stages(state: State) -> tuple[list[Stage], ClassicHydro]:
-    """The problem's stages in step order, and its hydro stage."""
-    hydro = ClassicHydro(state)
+def make_stages(state: State) -> tuple[list[Stage], HydroStage]:
+    """The problem's stages in step order, and its hydro stage (the paper's planar SPH on the
+    CPU; another geometry, scheme or backend is chosen here, from the problem)."""
+    hydro: HydroStage = ClassicHydro(state)
     stages: list[Stage] = []
     if state.tables.max_speed > 0:
         stages.append(ProgrammedBurn(state))
@@ -412,8 +440,8 @@ class Stepper:
     """Advances a problem's particles one step at a time through its stages.
 
     The public interface (all that ``solver.simulation`` uses): ``step``, ``energy``,
-    ``bad_particles``, ``neighbours``, ``stats``, ``checkpoint`` / ``restore``, and
-    ``smooth_initial_density``; ``limiter`` is the last step's limiter."""
+    ``bad_particles``, ``slowest``, ``neighbours``, ``stats``, ``checkpoint`` / ``restore``
+    and ``smooth_initial_density``; ``limiter`` is the last step's limiter."""
 
     def __init__(self, problem: Problem, particles: Particles,
                  tables: MaterialTables | None = None):
@@ -471,8 +499,7 @@ class Stepper:
 
     def stats(self) -> dict:
         """Counters for the manifest."""
-        return {"ghosts": self.hydro.n_ghosts, "neighbour_rebuilds": self.hydro.rebuilds,
-                "limiter_counts": dict(self.limiter_counts),
+        return {**self.hydro.stats(), "limiter_counts": dict(self.limiter_counts),
                 "eos_fallbacks": self.state.eos_fails}
 
     def checkpoint(self) -> tuple[dict[str, np.ndarray], dict]:

@@ -46,7 +46,7 @@ def al_screen_state(U: float) -> dict:
 
 def input_pressure(U: float, material: str) -> float:
     """Input pressure of the HE for screen velocity U by impedance matching, independent of the
-    kinetics: the reactant's Hugoniot (from its EOS, ``analysis.hugoniot``) meets the screen's
+    kinetics: the reactant's Hugoniot (from its EOS, ``reference.hugoniot``) meets the screen's
     release from (U, rho0 D U), taken as the mirror of the paper's Al Hugoniot about u = U,
     P(u) = rho0 (5.333 + 1.356 (2U - u)) (2U - u)."""
     reactant = get_material(material).reactant

@@ -1,7 +1,8 @@
 """Reuse of finished runs by the studies: a study run again only re-analyses what it has.
 
 A run folder is reused when its manifest says it finished (or stopped early on the study's
-own criterion), it was made by the same detsph version, and its ``deck.toml`` is the same
+own criterion), it was made by the same detsph version and source (``jit.source_digest``: a
+change to the code's physics or defaults runs it again), and its ``deck.toml`` is the same
 resolved deck: every material written in full (``Problem.resolved_deck``), so an edit to a
 material file, or to a mixture phase it names, makes the study run again.
 """
@@ -14,6 +15,7 @@ from pathlib import Path
 import tomli_w
 
 from ..io import DECK_NAME, read_manifest
+from ..jit import source_digest
 from ..problem import Problem
 from ..version import __version__
 
@@ -36,5 +38,5 @@ def finished_run(d: Path, problem: Problem) -> dict | None:
     except (FileNotFoundError, OSError, ValueError):
         return None
     ok = (man.get("status") in REUSABLE_STATUS and man.get("detsph_version") == __version__
-          and same_deck(d, problem))
+          and man.get("detsph_source") == source_digest() and same_deck(d, problem))
     return man if ok else None

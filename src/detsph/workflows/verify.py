@@ -106,7 +106,6 @@ def sod_sph(n: int) -> dict:
 @once
 def sod_grid(n: int) -> dict:
     """Sod with the 1D Lagrangian code (n cells): the same L1 errors."""
-
     res = run_deck(sod_problem(n))
     pr = res.at(0.2)
     out = _sod_l1(pr.x, pr.rho, pr.u, pr.p)
@@ -201,7 +200,6 @@ def sedov_sph(n: int) -> dict:
 @once
 def p1_sph(n: int, boundary: str = "wall", sets=()) -> dict:
     """Problem 1 with SPH at n particles along x (``analysis.p1.measure`` at t = 3 us)."""
-
     prob = load_deck("p1", [f"resolution.n={n}", f"boundary.left='{boundary}'", *sets])
     sim = Simulation(prob)
     sim.run(progress=False)
@@ -219,7 +217,6 @@ def p1_sph(n: int, boundary: str = "wall", sets=()) -> dict:
 @once
 def p1_grid(n: int, boundary: str = "wall") -> dict:
     """Problem 1 with the 1D Lagrangian code (n cells over 6 cm)."""
-
     prob = load_deck("p1", [f"resolution.n={n}", f"boundary.left='{boundary}'"])
     res = run_deck(prob)
     snap = res.snapshot(3.0)
@@ -237,20 +234,16 @@ def p2_xstar(U: float, n: int, material: str = "lx17-ig1997", code: str = "sph",
     deck, same EOS and kinetics modules): x*, t* (``analysis.popplot``).  The front
     trajectory is sampled every 0.02 us, so the fastest transitions of the series (t* about
     0.3 us) are resolved in both codes."""
-
     st = al_screen_state(U)
     prob = load_deck("p2", [
         f"resolution.n={n}", f"materials.he.from='{material}'", "output.every='0.02 us'",
         f"regions.0.density='{st['density']} g/cm3'", f"regions.0.energy='{st['energy']} kJ/g'",
         f"regions.0.velocity=['{U} km/s', '0 km/s']", "time.end='8 us'"])
     if code == "grid":
-
         res = run_deck(prob)
         snaps = [pr.to_snapshot() for pr in res.profiles]
         energy = res.energy_error
     else:
-
-
         with tempfile.TemporaryDirectory() as d:  # stops once the detonation is steady,
             res = Simulation(prob).run(d, progress=False,  # as `detsph study p2` does
                                        stop_when=steady_stop(d_cj, prob.domain.dx))
@@ -265,7 +258,6 @@ def p2_xstar(U: float, n: int, material: str = "lx17-ig1997", code: str = "sph",
 def eos_checks() -> list[tuple[str, float, float, float, str]]:
     """(name, value, reference, relative tolerance, source) of EOS facts: the paper's Al
     Hugoniot (docs/method.md §5) and the CJ states of the products JWLs (docs/method.md §8)."""
-
     out = []
     al = materials.get("al-paper")
     pfun, _ = eos_functions(al)
@@ -302,8 +294,6 @@ def run_verify(out, level: str = "quick", progress=print) -> list[dict]:
     """Run the verification suite; write ``out/report.md``, ``out/checks.csv`` and figures.
 
     Every check names its reference and source; its bound is the acceptance threshold."""
-
-
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     lv = LEVELS[level]
@@ -410,7 +400,6 @@ def run_verify(out, level: str = "quick", progress=print) -> list[dict]:
 
 
 def _report(out, level, checks, figs, wall) -> None:
-
     npass = sum(c["pass"] for c in checks)
     lines = [f"# detsph verification report ({level})", "",
              f"detsph {__version__}; {npass} of {len(checks)} checks pass; wall time "
