@@ -451,10 +451,6 @@ class Stepper:
         self.limiter = "cfl"
         self.limiter_counts = dict.fromkeys(LIMITERS, 0)
 
-    @property
-    def p(self) -> Particles:
-        return self.state.p
-
     def step(self, t: float, dt_cap: float) -> StepResult:
         """Advance one step of at most dt_cap from t."""
         for s in self.stages:
