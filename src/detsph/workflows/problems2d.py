@@ -46,6 +46,13 @@ PROBLEMS_2D = {
         "times": {"delta=0.2": (1.0, 2.0), "delta=0.4": (1.0, 2.0)}},
     "p6": {"deck": "p6", "field": "rho", "variants": {"base": []},
            "times": {"base": (2.5, 4.5)}},
+    # not a paper problem: the gap test of docs/guide.md (booster 10 mm, PMMA gap of g mm,
+    # acceptor 40 mm); g brackets the critical gap found at dx = 0.5 mm (go at 2, no-go at 3)
+    "gap": {"deck": "gap_test", "field": "W", "variants": {
+        f"gap={g:g}mm": [f"regions.1.x=['10 mm', '{10 + g:g} mm']",
+                         f"regions.2.x=['{10 + g:g} mm', '{50 + g:g} mm']",
+                         f"domain.x=['0 mm', '{50 + g:g} mm']"] for g in (1, 2, 3, 4, 6, 10)},
+        "times": {f"gap={g:g}mm": (3.0, 6.0) for g in (1, 2, 3, 4, 6, 10)}},
 }
 
 
