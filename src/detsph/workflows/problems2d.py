@@ -47,7 +47,8 @@ PROBLEMS_2D = {
     "p6": {"deck": "p6", "field": "rho", "variants": {"base": []},
            "times": {"base": (2.5, 4.5)}},
     # not a paper problem: the gap test of docs/guide.md (booster 10 mm, PMMA gap of g mm,
-    # acceptor 40 mm); g brackets the critical gap found at dx = 0.5 mm (go at 2, no-go at 3)
+    # acceptor 40 mm); g brackets the critical gap measured at dx = 0.5 mm (go at 2, no-go at
+    # 3) and 0.25 mm (go at 3, none at 4)
     "gap": {"deck": "gap_test", "field": "W", "variants": {
         f"gap={g:g}mm": [f"regions.1.x=['10 mm', '{10 + g:g} mm']",
                          f"regions.2.x=['{10 + g:g} mm', '{50 + g:g} mm']",
