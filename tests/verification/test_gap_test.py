@@ -38,11 +38,13 @@ def test_gap_deck_layout_and_variants():
 
 
 def test_gap_study_go_no_go_and_monotonic(tmp_path):
-    """`detsph study gap` at dx = 0.5 mm over a 1, 4 and 10 mm gap: at 1 mm the detonation
+    """`detsph study gap` at dx = 0.5 mm, to 8 us, over a 1, 4 and 10 mm gap: at 1 mm the detonation
     crosses the whole 40 mm acceptor near D_CJ; at 10 mm almost nothing burns; the burned
     fraction and the detonation's run never grow with the gap."""
     variants = ["gap=1mm", "gap=4mm", "gap=10mm"]
-    rows = study_2d("gap", tmp_path, COARSE, progress=False, variants=variants)
+    # 8 us: the 1 mm go arrives at 7.5 us; the no-go shocks are well into the acceptor by then
+    rows = study_2d("gap", tmp_path, [*COARSE, "time.end='8 us'"], progress=False,
+                    variants=variants)
     with (tmp_path / "outcomes.csv").open() as f:
         table = list(csv.DictReader(f))
     assert [r["variant"] for r in table] == variants
