@@ -6,7 +6,9 @@
     detsph verify [--quick|--full] [--out DIR]        verification suite and report
     detsph calibrate mk --explosive E --out DIR       fit MK-R to a Pop plot (once per HE)
     detsph info DIR                                   a run's manifest and snapshots
-    detsph plot DIR --field W|rho|p|e|v [--time T]    a particle field map (PNG)
+    detsph plot DIR --field W|rho|p|v|e|material [--time T]  an SPH-rendered field map (PNG)
+               [--scatter] [--unit cm|mm] [--mirror]   particles instead; axis unit; reflect
+               [--movie OUT.gif|OUT.mp4]              the field over all snapshots
     detsph materials                                  the shipped material sets and sources
 """
 
@@ -18,12 +20,14 @@ import sys
 from pathlib import Path
 
 import numba
+import numpy as np
 
 from . import materials
+from .analysis.render import FIELD_LABELS
 from .deck import load_deck
 from .errors import DeckError, InstabilityError
 from .io import read_run
-from .plots import field_map
+from .plots import LENGTH_SCALE, field_map, field_movie
 from .solver.simulation import RunInterrupted, Simulation
 from .workflows.calibrate import calibrate_mk, format_result
 from .workflows.registry import STUDIES
@@ -106,13 +110,31 @@ def cmd_info(a) -> int:
     return 0
 
 
+def _inert_names(run) -> list[str]:
+    """Names of the run's inert materials (drawn grey on a W map), from its resolved deck."""
+    deck = Path(run.path) / "deck.toml"
+    if not deck.is_file():
+        return []
+    prob = load_deck(deck)
+    return [name for name, m in prob.materials.items() if not m.is_explosive]
+
+
 def cmd_plot(a) -> int:
     run = read_run(a.dir)
     if len(run) == 0:
         raise DeckError(f"{a.dir}: the run has no snapshot yet")
+    inert = _inert_names(run) if a.field == "W" else []
+    if a.movie:
+        print(field_movie(run, a.field, Path(a.movie), fps=a.fps, grey_materials=inert,
+                          unit=a.unit, mirror=a.mirror))
+        return 0
     snap = run.at(a.time) if a.time is not None else run[-1]
-    out = Path(a.output or Path(a.dir) / f"{a.field}_t{snap.t:g}.png")
-    field_map(snap, a.field, out)
+    kind = "particles" if a.scatter else "map"
+    out = Path(a.output or Path(a.dir) / f"{a.field}_{kind}_t{snap.t:g}.png")
+    grey = np.isin(snap.material, [snap.material_names.index(m) for m in inert
+                                   if m in snap.material_names])
+    field_map(snap, a.field, out, grey=grey if grey.any() else None, scatter=a.scatter,
+              unit=a.unit, mirror=a.mirror)
     print(out)
     return 0
 
@@ -167,11 +189,22 @@ def parser() -> argparse.ArgumentParser:
     i.add_argument("dir")
     i.add_argument("--json", action="store_true", help="also print the full manifest")
     i.set_defaults(func=cmd_info)
-    p = sub.add_parser("plot", help="particle field map of a snapshot")
+    p = sub.add_parser("plot", help="a field map of a snapshot, rendered with the SPH kernel, "
+                       "or a movie of it")
     p.add_argument("dir")
-    p.add_argument("--field", default="p", choices=("W", "rho", "p", "e", "v", "h"))
+    p.add_argument("--field", default="p", choices=tuple(FIELD_LABELS),
+                   help="W, rho, p, e, v (= |v|), h, c or material (default p)")
     p.add_argument("--time", type=float, help="snapshot nearest this time (us); default last")
-    p.add_argument("--output", help="PNG path")
+    p.add_argument("--output", help="PNG path (default DIR/<field>_map_t<T>.png)")
+    p.add_argument("--scatter", action="store_true",
+                   help="draw the particles themselves instead of the rendered field")
+    p.add_argument("--unit", default="cm", choices=tuple(LENGTH_SCALE),
+                   help="axis length unit (default cm, the paper's)")
+    p.add_argument("--mirror", action="store_true",
+                   help="reflect about y = 0 (the symmetry plane) to show the whole charge")
+    p.add_argument("--movie", metavar="OUT.gif|OUT.mp4",
+                   help="animate the field over all snapshots instead")
+    p.add_argument("--fps", type=int, default=6, help="movie frames per second (default 6)")
     p.set_defaults(func=cmd_plot)
     m = sub.add_parser("materials", help="list the shipped material sets")
     m.set_defaults(func=cmd_materials)

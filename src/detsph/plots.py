@@ -1,5 +1,6 @@
-"""Figures a physicist wants from a run: pressure profiles against the exact solution,
-particle field maps."""
+"""Figures a physicist wants from a run: pressure profiles against the exact solution, field
+maps rendered with the SPH kernel (or as particles), movies of a field, Pop plots, front
+histories."""
 
 from __future__ import annotations
 
@@ -9,8 +10,24 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
+import matplotlib.patches  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.animation import FFMpegWriter, FuncAnimation, PillowWriter  # noqa: E402
+
+from .analysis.render import (  # noqa: E402
+    FIELD_LABELS,
+    image_extent,
+    particle_values,
+    pixels_for,
+    render,
+)
+from .errors import DeckError  # noqa: E402
+
+try:  # optional: a bundled ffmpeg for .mp4 movies (the ``movie`` extra)
+    import imageio_ffmpeg  # noqa: E402
+except ImportError:  # pragma: no cover - depends on the environment
+    imageio_ffmpeg = None
 
 
 def pressure_profiles(curves, exact, p_cj: float, path: Path, title: str) -> Path:
@@ -33,34 +50,198 @@ def pressure_profiles(curves, exact, p_cj: float, path: Path, title: str) -> Pat
     return path
 
 
-def field_map(snap, field: str, path: Path, title: str = "", fronts=(), grey=None) -> Path:
-    """Particles coloured by a field (W, rho, p, |v|, ...) at their positions; ``fronts``:
-    (label, x, y) curves drawn over them (e.g. the detonation and shock fronts); ``grey``: a
-    mask of particles drawn in grey instead (inert material on a W map)."""
-    val = np.hypot(snap.v[:, 0], snap.v[:, 1]) if field == "v" else snap[field]
-    fig, ax = plt.subplots(figsize=(8, 4.5))
-    span = np.ptp(snap.x, axis=0)
-    size = max(0.2, 2e4 / max(len(val), 1))
-    col = np.ones(len(val), bool) if grey is None else ~np.asarray(grey, bool)
-    if grey is not None and (~col).any():
-        ax.scatter(snap.x[~col, 0], snap.x[~col, 1], c="0.75", s=size, marker="s",
-                   linewidths=0, label="inert")
-    sc = ax.scatter(snap.x[col, 0], snap.x[col, 1], c=val[col], s=size, marker="s",
-                    linewidths=0, cmap="viridis")
-    fig.colorbar(sc, ax=ax, label=field)
-    for (label, fx, fy), style in zip(fronts, ("r-", "k--", "m:"), strict=False):
+LENGTH_SCALE = {"cm": 0.1, "mm": 1.0}
+"""Axis units of the maps: the paper writes lengths in cm (the default), detsph computes in mm."""
+
+_CMAP = {"rho": "viridis", "p": "inferno", "W": "viridis", "v": "plasma", "e": "magma",
+         "h": "cividis", "c": "cividis"}
+
+
+def _label(field: str) -> str:
+    name, unit = FIELD_LABELS.get(field, (field, ""))
+    return f"{name} ({unit})" if unit and unit != "1" else name
+
+
+def _mirrored(arr: np.ndarray, mirror: bool) -> np.ndarray:
+    return np.concatenate([arr[..., ::-1, :], arr], axis=-2) if mirror else arr
+
+
+def draw_field(ax, img, field: str, unit: str = "cm", clim=None, mirror: bool = False,
+               inert_grey: bool = False, colorbar: bool = True, interfaces: bool = True):
+    """Draw a rendered field (:class:`detsph.analysis.render.FieldImage`) on ``ax``: blank where
+    there is no material, material interfaces as thin black lines, pixels where the averaged
+    subset has under half the kernel weight in grey when ``inert_grey`` (inert material on a W
+    map); ``mirror`` reflects it about y = 0 (a symmetry plane)."""
+    s = LENGTH_SCALE[unit]
+    x0, x1, y0, y1 = (e * s for e in img.extent)
+    ext = (x0, x1, -y1 if mirror else y0, y1)
+    covered = _mirrored(img.covered, mirror)
+    names = img.material_names
+    if field == "material":
+        colours = [plt.get_cmap("tab10")(k % 10) for k in range(len(names))]
+        dom = np.ma.masked_less(_mirrored(img.dominant, mirror).astype(float), 0)
+        im = ax.imshow(dom, origin="lower", extent=ext, interpolation="nearest",
+                       cmap=matplotlib.colors.ListedColormap(colours), vmin=-0.5,
+                       vmax=len(names) - 0.5)
+        present = sorted({int(k) for k in np.unique(img.dominant) if k >= 0})
+        ax.legend(handles=[matplotlib.patches.Patch(color=colours[k], label=names[k])
+                           for k in present], loc="upper right", fontsize=7, framealpha=0.7)
+    else:
+        vals = np.ma.masked_invalid(_mirrored(img.values, mirror))
+        if inert_grey:
+            grey = covered & (_mirrored(img.share, mirror) < 0.5)
+            vals = np.ma.masked_where(grey, vals)
+            rgba = np.zeros((*grey.shape, 4))
+            rgba[grey] = (0.75, 0.75, 0.75, 1.0)
+            ax.imshow(rgba, origin="lower", extent=ext, interpolation="nearest")
+        lo, hi = clim if clim is not None else (None, None)
+        im = ax.imshow(vals, origin="lower", extent=ext, interpolation="nearest",
+                       cmap=_CMAP.get(field, "viridis"), vmin=lo, vmax=hi)
+        if colorbar:
+            ax.figure.colorbar(im, ax=ax, label=_label(field), shrink=0.9)
+    if interfaces and len(names) > 1:
+        ny, nx = covered.shape
+        xs = np.linspace(ext[0], ext[1], nx, endpoint=False) + (ext[1] - ext[0]) / (2 * nx)
+        ys = np.linspace(ext[2], ext[3], ny, endpoint=False) + (ext[3] - ext[2]) / (2 * ny)
+        for k in range(len(names)):
+            f = _mirrored(img.fractions[k], mirror)
+            if (f > 0.5).any() and (f < 0.5).any():
+                ax.contour(xs, ys, np.ma.masked_where(~covered, f), levels=[0.5], colors="k",
+                           linewidths=0.6)
+    ax.set_xlim(ext[0], ext[1])
+    ax.set_ylim(ext[2], ext[3])
+    ax.set_xlabel(f"x ({unit})")
+    ax.set_ylabel(f"y ({unit})")
+    return im
+
+
+def _figure_for(extent, mirror: bool):
+    w, hgt = extent[1] - extent[0], (extent[3] - extent[2]) * (2 if mirror else 1)
+    aspect = hgt / w if w > 0 else 1.0
+    return plt.subplots(figsize=(8.0, float(np.clip(8.0 * aspect * 0.85 + 1.2, 2.5, 8.0))))
+
+
+def _fronts(ax, fronts, scale: float, mirror: bool) -> None:
+    for (label, fx, fy), style in zip(fronts, ("r-", "w--", "m:"), strict=False):
+        fx, fy = np.asarray(fx) * scale, np.asarray(fy) * scale
         ax.plot(fx, fy, style, lw=1.2, label=label)
-    if len(fronts) or grey is not None:
-        ax.legend(loc="upper right", fontsize=7, framealpha=0.6, markerscale=6)
-    if span[1] > 0 and span[0] / span[1] < 20:
-        ax.set_aspect("equal")
-    ax.set_xlabel("x (mm)")
-    ax.set_ylabel("y (mm)")
-    ax.set_title(title or f"{field} at t = {snap.t:.4g} us", fontsize=10)
+        if mirror:
+            ax.plot(fx, -fy, style, lw=1.2)
+    if len(fronts):
+        ax.legend(loc="lower right", fontsize=7, framealpha=0.6)
+
+
+def field_map(snap, field: str, path: Path, title: str = "", fronts=(), grey=None,
+              scatter: bool = False, unit: str = "cm", mirror: bool = False, clim=None) -> Path:
+    """A field map of a snapshot (W, rho, p, v = |v|, e, h, c, material), rendered with the SPH
+    kernel (:mod:`detsph.analysis.render`) or, with ``scatter``, as the particles themselves.
+
+    ``fronts``: (label, x, y) curves in mm drawn over it (the detonation and shock fronts);
+    ``grey``: a per-particle mask of material drawn grey instead (inert material on a W map:
+    the field is averaged over the other particles); ``unit``: axis length unit, cm (the
+    paper's) or mm; ``mirror``: reflect about the symmetry plane y = 0."""
+    s = LENGTH_SCALE[unit]
+    if scatter:
+        return _scatter_map(snap, field, path, title, fronts, grey, s, unit, clim)
+    grey = None if grey is None or not np.any(grey) else np.asarray(grey, bool)
+    extent = image_extent(snap)
+    if mirror:
+        extent = (extent[0], extent[1], 0.0, extent[3])
+    img = render(snap, field, extent, subset=None if grey is None else ~grey)
+    fig, ax = _figure_for(extent, mirror)
+    draw_field(ax, img, field, unit, clim, mirror, inert_grey=grey is not None)
+    _fronts(ax, fronts, s, mirror)
+    ax.set_aspect("equal")
+    ax.set_title(title or f"{_label(field)} at t = {snap.t:.4g} us", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)
     return path
+
+
+def _scatter_map(snap, field, path, title, fronts, grey, s, unit, clim) -> Path:
+    """The particles coloured by a field, at their positions (``detsph plot --scatter``)."""
+    val = particle_values(snap, field) if field != "material" else snap.material
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    span = np.ptp(snap.x, axis=0)
+    size = max(0.2, 2e4 / max(len(val), 1))
+    col = np.ones(len(val), bool) if grey is None else ~np.asarray(grey, bool)
+    xy = snap.x * s
+    if grey is not None and (~col).any():
+        ax.scatter(xy[~col, 0], xy[~col, 1], c="0.75", s=size, marker="s",
+                   linewidths=0, label="inert")
+    lo, hi = clim if clim is not None else (None, None)
+    sc = ax.scatter(xy[col, 0], xy[col, 1], c=val[col], s=size, marker="s", linewidths=0,
+                    cmap=_CMAP.get(field, "viridis"), vmin=lo, vmax=hi)
+    fig.colorbar(sc, ax=ax, label=_label(field))
+    _fronts(ax, fronts, s, False)
+    if grey is not None:
+        ax.legend(loc="upper right", fontsize=7, framealpha=0.6, markerscale=6)
+    if span[1] > 0 and span[0] / span[1] < 20:
+        ax.set_aspect("equal")
+    ax.set_xlabel(f"x ({unit})")
+    ax.set_ylabel(f"y ({unit})")
+    ax.set_title(title or f"{_label(field)} at t = {snap.t:.4g} us (particles)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    return path
+
+
+def field_movie(run, field: str, path: Path, fps: int = 6, grey_materials=(),
+                unit: str = "cm", mirror: bool = False) -> Path:
+    """Animate a rendered field over every snapshot of a run into ``path`` (.gif or .mp4),
+    with one extent and one colour range for all frames; ``grey_materials``: names of the
+    materials drawn grey (inert on a W map)."""
+    path = Path(path)
+    if path.suffix.lower() not in (".gif", ".mp4"):
+        raise DeckError(f"{path}: a movie is written as .gif or .mp4")
+    if path.suffix.lower() == ".mp4" and not _ffmpeg_available():
+        raise DeckError(f"{path}: an .mp4 movie needs ffmpeg (on the PATH, or "
+                        "pip install 'detsph[movie]'); a .gif needs nothing more")
+    if len(run) == 0:
+        raise DeckError(f"{run.path}: the run has no snapshot yet")
+    boxes, lo, hi = [], np.inf, -np.inf
+    for snap in run:
+        boxes.append(image_extent(snap))
+        if field != "material":
+            v = particle_values(snap, field)
+            lo, hi = min(lo, float(v.min())), max(hi, float(v.max()))
+    b = np.array(boxes)
+    extent = (b[:, 0].min(), b[:, 1].max(), 0.0 if mirror else b[:, 2].min(), b[:, 3].max())
+    pixels = pixels_for(run[-1], extent)
+    clim = (0.0, 1.0) if field == "W" else (lo, hi) if field != "material" else None
+    fig, ax = _figure_for(extent, mirror)
+    state = {"cbar": True}
+
+    def frame(k):
+        snap = run[k]
+        grey = np.isin(snap.material, [i for i, m in enumerate(snap.material_names)
+                                       if m in grey_materials])
+        img = render(snap, field, extent, pixels, subset=~grey if grey.any() else None)
+        ax.clear()
+        draw_field(ax, img, field, unit, clim, mirror, inert_grey=bool(grey.any()),
+                   colorbar=state.pop("cbar", False))
+        ax.set_aspect("equal")
+        ax.set_title(f"{_label(field)} at t = {snap.t:.4g} us", fontsize=10)
+        return ()
+
+    frame(0)
+    fig.tight_layout()
+    anim = FuncAnimation(fig, frame, frames=len(run), blit=False)
+    writer = PillowWriter(fps=fps) if path.suffix.lower() == ".gif" else FFMpegWriter(fps=fps)
+    anim.save(path, writer=writer, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _ffmpeg_available() -> bool:
+    if FFMpegWriter.isAvailable():
+        return True
+    if imageio_ffmpeg is not None:
+        matplotlib.rcParams["animation.ffmpeg_path"] = imageio_ffmpeg.get_ffmpeg_exe()
+        return FFMpegWriter.isAvailable()
+    return False
 
 
 def reference_fits(names=None) -> list[dict]:

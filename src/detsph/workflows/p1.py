@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ..analysis import p1 as p1_analysis
+from ..analysis.render import line_profile
 from ..deck import load_deck
 from ..io import read_run
 from ..plots import pressure_profiles
@@ -62,6 +63,17 @@ def study_p1(out: Path, overrides: list[str] | None = None, resolutions=P1_RESOL
     return rows
 
 
+def axis_profile(snap, dx: float):
+    """(x, p) on the strip's mid-line: the SPH interpolant of the pressure
+    (:func:`detsph.analysis.render.line_profile`) at two points per particle spacing, what the
+    figures draw (the measures use the column averages of :mod:`detsph.analysis.p1`)."""
+    lo, hi = snap.x.min(axis=0), snap.x.max(axis=0)
+    y = 0.5 * (lo[1] + hi[1])
+    n = max(int((hi[0] - lo[0]) / (0.5 * dx)) + 1, 2)
+    s, p = line_profile(snap, "p", (lo[0], y), (hi[0], y), n)
+    return lo[0] + s, p
+
+
 def _p1_figures(out: Path, runs: dict) -> None:
     cj = p1_analysis.P1_CJ
     nmax = max(runs)
@@ -69,7 +81,7 @@ def _p1_figures(out: Path, runs: dict) -> None:
     bnd = prob.boundary.left
     exact, curves = [], []
     for snap in run[1:]:
-        x, p, _ = p1_analysis.profiles(snap, prob.domain.dx, bnd)
+        x, p = axis_profile(snap, prob.domain.dx)
         xe = np.linspace(0.0 if bnd == "wall" else x.min(), x.max(), 2000)
         exact.append((f"exact, t = {snap.t:g} us", xe, cj.profile(xe, snap.t, bnd)["p"]))
         curves.append((f"SPH n = {nmax}, t = {snap.t:g} us", x, p))
@@ -78,7 +90,7 @@ def _p1_figures(out: Path, runs: dict) -> None:
     curves = []
     for n, (prob, run) in sorted(runs.items()):
         for snap in run[1:]:
-            x, p, _ = p1_analysis.profiles(snap, prob.domain.dx, bnd)
+            x, p = axis_profile(snap, prob.domain.dx)
             curves.append((f"SPH n = {n}, t = {snap.t:g} us", x, p))
     pressure_profiles(curves, exact, cj.p_cj, out / "p1_convergence.png",
                       "Problem 1: convergence with n (paper fig. 2)")
