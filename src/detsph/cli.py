@@ -42,9 +42,11 @@ def cmd_run(a) -> int:
           f"output -> {a.out}", file=sys.stderr)
     res = sim.run(a.out, progress=not a.quiet, overwrite=a.overwrite, restart=a.restart,
                   checkpoint_every=a.checkpoint_every)
-    print(f"detsph: done: {res.steps} steps in {res.wall_s:.1f} s, "
-          f"{res.updates_per_s:.3g} particle-updates/s, energy error {res.energy_error:+.2e}; "
-          f"results in {a.out}", file=sys.stderr)
+    if a.quiet:  # otherwise the progress reporter has printed this summary
+        print(f"detsph: done: {res.steps} steps in {res.wall_s:.1f} s, "
+              f"{res.updates_per_s:.3g} particle-updates/s, energy error "
+              f"{res.energy_error:+.2e}", file=sys.stderr)
+    print(f"detsph: results in {a.out}", file=sys.stderr)
     return 0
 
 

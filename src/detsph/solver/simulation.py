@@ -15,8 +15,9 @@ land exactly on every output time, and writes (contract of ``detsph.io``)
     out_dir/diagnostic.h5      on an instability: the offending particles and their neighbours
 
 SIGINT and SIGTERM end the run at the next step boundary with a checkpoint and
-:class:`RunInterrupted`.  The progress line shows step, t, dt (and its limiter), ETA,
-particle-updates per second and the relative total-energy error, with
+:class:`RunInterrupted`.  Progress (``solver.progress``: a live bar on a terminal, a plain line
+every 5 % of the end time or 30 s in a file or pipe, and a summary line) shows step, t, dt (and
+its limiter), ETA, particle-updates per second and the relative total-energy error, with
 total energy = kinetic + internal - released chemical.
 """
 
@@ -24,16 +25,15 @@ from __future__ import annotations
 
 import contextlib
 import signal
-import sys
 import threading
 import time as wallclock
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numba
 import numpy as np
 import tomli_w
-from tqdm import tqdm
 
 from ..burn.lighting import lighting_times
 from ..errors import InstabilityError
@@ -51,6 +51,7 @@ from ..particles import CHECKPOINT_FIELDS, Particles
 from ..problem import Problem
 from ..version import __version__
 from .balance import EnergyBalance
+from .progress import Progress
 from .stepper import Stepper
 from .tables import MaterialTables
 
@@ -218,7 +219,7 @@ class Simulation:
         st.restore(arrays, attrs)
 
     # ------------------------------------------------------------------ the loop
-    def run(self, out_dir: str | Path | None = None, progress: bool = True,
+    def run(self, out_dir: str | Path | None = None, progress: bool | Callable = True,
             overwrite: bool = False, restart: bool = False,
             checkpoint_every: float = 600.0, stop_when=None, monitor=None) -> RunResult:
         """Run to the end time, writing outputs to out_dir (None: keep in memory only).
@@ -228,6 +229,10 @@ class Simulation:
         ``stop_when(sim) -> bool``, asked at every output time, ends the run early (status
         "stopped early") once it has seen what it needs; ``monitor(sim)``, called after every
         step, records what a study needs between outputs (front positions, burned mass).
+        ``progress``: True reports on stderr (``solver.progress``: a bar on a terminal, plain
+        lines in a file or pipe), False is silent, a callable makes the reporter from
+        ``t_end, t0, step0, particles, wall_before`` (e.g.
+        ``functools.partial(Progress.open, stream=..., clock=...)``).
         """
         prob = self.problem
         writer = None
@@ -259,9 +264,9 @@ class Simulation:
         start = wallclock.perf_counter()
         last_ckpt = start
         steps0 = self.step_count
-        bar = tqdm(total=prob.time.end, initial=self.t, unit="us", disable=not progress,
-                   file=sys.stderr, mininterval=1.0, bar_format="{l_bar}{bar:20}| {n:.4g}/"
-                   "{total:.4g} us [{elapsed}<{remaining}] {postfix}")
+        make = progress if callable(progress) else Progress.open if progress else Progress
+        report = make(t_end=prob.time.end, t0=self.t, step0=self.step_count,
+                      particles=self.particles.n, wall_before=self.wall_before)
         status = "finished"
         try:
             with self._signals():
@@ -270,13 +275,9 @@ class Simulation:
                         dt = self.advance(t_out)
                         if monitor is not None:
                             monitor(self)
+                        report.update(self.step_count, self.t, dt, self.limiter,
+                                      self.energy_error)
                         now = wallclock.perf_counter()
-                        if progress and self.step_count % 10 == 0:
-                            ups = self.particles.n * (self.step_count - steps0) / (now - start)
-                            bar.n = self.t
-                            bar.set_postfix_str(
-                                f"step {self.step_count} dt {dt:.3g} ({self.limiter}) "
-                                f"{ups:.3g} pu/s dE {self.energy_error():+.2e}", refresh=True)
                         if self.t >= t_out and writer is not None:
                             self._snapshot(writer)
                         if out is not None and (now - last_ckpt >= checkpoint_every
@@ -302,8 +303,6 @@ class Simulation:
             status = f"failed: {type(exc).__name__}: {exc}"
             raise
         finally:
-            bar.n = self.t
-            bar.close()
             wall = wallclock.perf_counter() - start
             ups = self.particles.n * (self.step_count - steps0) / max(wall, 1e-9)
             man.update({
@@ -315,6 +314,7 @@ class Simulation:
             })
             if out is not None:
                 write_manifest(out, man)
+            report.close(self.step_count, self.t, man["energy_error"], status)
         return RunResult(steps=self.step_count, t=self.t, wall_s=self.wall_before + wall,
                          particles=self.particles.n, energy_error=self.energy_error(),
                          updates_per_s=ups, out_dir=out, manifest=man)
