@@ -31,6 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import DeckError
 from ..jit import njit, prange
 from ..kernels import SUPPORT, w_cubic
 from ..neighbors import bin_particles
@@ -141,7 +142,8 @@ def particle_values(snap, field: str) -> np.ndarray:
     if field == "v":
         return np.hypot(snap.v[:, 0], snap.v[:, 1])
     if field not in snap.fields:
-        raise KeyError(f"the snapshot has no field '{field}'; it has {sorted(snap.fields)}")
+        raise DeckError(f"{snap.path or 'the snapshot'}: no field '{field}'; "
+                        f"it has {sorted(snap.fields)}")
     return np.asarray(snap[field], np.float64)
 
 
