@@ -3,11 +3,19 @@
     detsph run DECK --out DIR [--set key=value ...]   run a deck (a path or a shipped name: p1)
                [--restart] [--checkpoint-every S]  continue from the last checkpoint
     detsph study p1|...|p6 --out DIR [--set key=value ...] a problem's study (figures, tables)
+               [--jobs N] [--scheduler ADDRESS]    variants in N processes / on a Dask cluster
     detsph verify [--quick|--full] [--out DIR]        verification suite and report
     detsph calibrate mk --explosive E --out DIR       fit MK-R to a Pop plot (once per HE)
+               [--jobs N] [--scheduler ADDRESS]    the points of an iteration in parallel
     detsph info DIR                                   a run's manifest and snapshots
     detsph plot DIR --field W|rho|p|e|v [--time T]    a particle field map (PNG)
     detsph materials                                  the shipped material sets and sources
+
+A study's variants are independent runs, each in its own folder under --out.  ``--jobs N``
+runs them in N processes with (threads // N) Numba threads each (``--threads``, default all
+cores, is the budget of the whole study); ``--scheduler ADDRESS`` sends them to a Dask
+cluster (the ``cluster`` extra; the workers must see --out at the same path).  The tables and
+figures are the same as a serial study's, and a study run again reuses its finished variants.
 """
 
 from __future__ import annotations
@@ -21,11 +29,12 @@ import numba
 
 from . import materials
 from .deck import load_deck
-from .errors import DeckError, InstabilityError
+from .errors import DeckError, InstabilityError, VariantError
 from .io import read_run
 from .plots import field_map
 from .solver.simulation import RunInterrupted, Simulation
 from .workflows.calibrate import calibrate_mk, format_result
+from .workflows.executor import Executor, stderr_log
 from .workflows.registry import STUDIES
 from .workflows.verify import run_verify
 
@@ -48,10 +57,16 @@ def cmd_run(a) -> int:
     return 0
 
 
+def _executor(a) -> Executor:
+    """How a study runs its variants (``--jobs``, ``--scheduler``, ``--threads``)."""
+    return Executor(jobs=a.jobs, scheduler=a.scheduler, threads=a.threads,
+                    log=None if a.quiet else stderr_log)
+
+
 def cmd_study(a) -> int:
     if a.problem not in STUDIES:
         raise DeckError(f"no study for '{a.problem}'; available: {', '.join(STUDIES)}")
-    rows = STUDIES[a.problem](Path(a.out), a.set, progress=not a.quiet)
+    rows = STUDIES[a.problem](Path(a.out), a.set, progress=not a.quiet, executor=_executor(a))
     keys = {"p1": ("n", "t", "front_half_err", "front_075_err", "peak_ratio", "plateau_err",
                    "p_surface_err", "l1_p", "l1_order", "wall_s"),
             "p2": ("kinetics", "U_kms", "P_GPa", "xstar_mm", "tstar_us", "xstar_speed_mm",
@@ -78,7 +93,8 @@ def cmd_verify(a) -> int:
 
 def cmd_calibrate(a) -> int:
     res = calibrate_mk(Path(a.out), a.explosive, Path(a.target) if a.target else None,
-                       n=a.n, iterations=a.iterations, progress=not a.quiet)
+                       n=a.n, iterations=a.iterations, progress=not a.quiet,
+                       executor=_executor(a))
     print(format_result(res))
     print(f"calibration record: {Path(a.out) / 'calibration.json'}", file=sys.stderr)
     return 0
@@ -126,6 +142,22 @@ def cmd_materials(a) -> int:
     return 0
 
 
+def _positive(text: str) -> int:
+    n = int(text)
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, not {n}")
+    return n
+
+
+def _parallel_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--jobs", type=_positive, default=1, metavar="N",
+                   help="run the independent variants in N processes (default 1), with "
+                   "max(1, threads // N) Numba threads each")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="send the variants to the Dask cluster at ADDRESS (tcp://host:8786; "
+                   "needs detsph[cluster]; the workers must share --out's filesystem)")
+
+
 def parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="detsph", description=__doc__.split("\n")[0])
     ap.add_argument("--threads", type=int, help="number of CPU threads (default: all)")
@@ -147,6 +179,7 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--out", required=True)
     s.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     s.add_argument("--quiet", action="store_true")
+    _parallel_options(s)
     s.set_defaults(func=cmd_study)
     v = sub.add_parser("verify", help="run the verification suite and write its report")
     g = v.add_mutually_exclusive_group()
@@ -162,6 +195,7 @@ def parser() -> argparse.ArgumentParser:
     c.add_argument("--n", type=int, default=1500, help="particles along x (default 1500)")
     c.add_argument("--iterations", type=int, default=3)
     c.add_argument("--quiet", action="store_true")
+    _parallel_options(c)
     c.set_defaults(func=cmd_calibrate)
     i = sub.add_parser("info", help="print a run's manifest and snapshots")
     i.add_argument("dir")
@@ -178,6 +212,22 @@ def parser() -> argparse.ArgumentParser:
     return ap
 
 
+def _variant_failed(exc: VariantError) -> int:
+    """A study's variant failed: one line naming it for the errors a user can act on (the
+    exit status of the error itself); anything else is a bug and keeps its traceback."""
+    cause = exc.cause
+    if isinstance(cause, DeckError | FileNotFoundError | FileExistsError):
+        code = 2
+    elif isinstance(cause, InstabilityError):
+        code = 3
+    elif getattr(cause, "signum", None):
+        code = 128 + cause.signum
+    else:
+        raise exc
+    print(f"detsph: error: {exc}", file=sys.stderr)
+    return code
+
+
 def main(argv: list[str] | None = None) -> int:
     a = parser().parse_args(argv)
     _threads(a.threads)
@@ -189,6 +239,8 @@ def main(argv: list[str] | None = None) -> int:
     except InstabilityError as exc:
         print(f"detsph: the run became unstable: {exc}", file=sys.stderr)
         return 3
+    except VariantError as exc:
+        return _variant_failed(exc)
     except RunInterrupted as exc:
         print(f"detsph: {exc}", file=sys.stderr)
         return 128 + exc.signum

@@ -7,3 +7,12 @@ class DeckError(ValueError):
 
 class InstabilityError(RuntimeError):
     """The solution blew up (NaN, negative density, collapsing time step)."""
+
+
+class VariantError(RuntimeError):
+    """One variant of a study failed (in this process, a worker process or a cluster): names
+    the variant; the original exception is ``cause`` (and ``__cause__``)."""
+
+    def __init__(self, variant: str, cause: BaseException):
+        self.variant, self.cause = variant, cause
+        super().__init__(f"variant '{variant}' failed: {type(cause).__name__}: {cause}")

@@ -30,6 +30,7 @@ import numpy as np
 from ..errors import DeckError
 from ..materials import get as get_material
 from ..plots import reference_fits
+from .executor import Executor
 from .p2 import P2_EXPLOSIVES, study_p2
 
 TARGET_VELOCITIES = {"tatb-1.91": (0.72, 0.9, 1.15), "hmx-1.86": (0.3, 0.5, 0.75)}
@@ -64,8 +65,11 @@ def target_curve(explosive: str, target: Path | None):
 
 
 def calibrate_mk(out: Path, explosive: str = "tatb-1.91", target: Path | None = None,
-                 n: int = 1500, iterations: int = 3, progress: bool = False) -> dict:
-    """Fit k and m of the explosive's MK-R set (see the module docstring)."""
+                 n: int = 1500, iterations: int = 3, progress: bool = False,
+                 executor: Executor | None = None) -> dict:
+    """Fit k and m of the explosive's MK-R set (see the module docstring).  The iterations
+    depend on each other; the three points of one iteration are independent and ``executor``
+    runs them (``study_p2``)."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     curve, (a, b), desc = target_curve(explosive, target)
@@ -79,7 +83,7 @@ def calibrate_mk(out: Path, explosive: str = "tatb-1.91", target: Path | None = 
         sets = [f"explosive={explosive}", "kinetics=['mk']",
                 f"velocities={list(velocities)}", f"resolution.n={n}",
                 f"materials.he.burn.k={k!r}", f"materials.he.burn.m={m!r}"]
-        rows = study_p2(out / f"iter{it}", sets, progress=progress)
+        rows = study_p2(out / f"iter{it}", sets, progress=progress, executor=executor)
         p = np.array([r["P_GPa"] for r in rows])
         xs = np.array([r["xstar_mm"] for r in rows])
         x_t = curve(p)

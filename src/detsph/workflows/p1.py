@@ -2,7 +2,9 @@
 
 Runs n = 300, 1500 and 3000 and measures each output time against the exact CJ + Taylor-wave
 solution (``detsph.reference.cj``, ``detsph.analysis.p1``): the paper's figures 1 and 2 and a
-table of errors with the observed order of the L1 pressure error.
+table of errors with the observed order of the L1 pressure error.  The resolutions are
+independent runs (``workflows.executor`` can run them in parallel); a finished run of the same
+resolved deck in ``DIR/n<N>`` is reused.
 """
 
 from __future__ import annotations
@@ -19,28 +21,49 @@ from ..deck import load_deck
 from ..io import read_run
 from ..plots import pressure_profiles
 from ..solver.simulation import Simulation
+from .executor import Executor, Task
+from .reuse import finished_run
 
 P1_RESOLUTIONS = (300, 1500, 3000)
 
 
+def _p1_problem(n: int, overrides: list[str]):
+    return load_deck("p1", [*overrides, f"resolution.n={n}"])
+
+
+def run_p1(n: int, overrides: list[str], d: str, progress: bool = False) -> dict:
+    """One resolution of the study (a task of ``workflows.executor``): run problem 1 at n
+    into d, or reuse a finished run of the same deck there; its manifest."""
+    prob = _p1_problem(n, overrides)
+    man = finished_run(d, prob)
+    if man is None:
+        man = Simulation(prob).run(d, progress=progress, overwrite=True).manifest
+    return man
+
+
 def study_p1(out: Path, overrides: list[str] | None = None, resolutions=P1_RESOLUTIONS,
-             progress: bool = True) -> list[dict]:
+             progress: bool = True, executor: Executor | None = None) -> list[dict]:
     """Problem 1 at n = 300, 1500, 3000: pressure profiles at t = 1.5 and 3 us against the exact
     CJ + Taylor-wave solution (the paper's figures 1 and 2) and a table of errors with the
-    observed order of the L1 pressure error."""
-    out = Path(out)
+    observed order of the L1 pressure error.  A finished run of the same resolved deck is
+    reused (``workflows.reuse``); ``executor`` runs the resolutions (default: one after
+    another here)."""
+    out = Path(out).absolute()
     out.mkdir(parents=True, exist_ok=True)
+    executor = executor or Executor()
+    overrides = list(overrides or [])
+    mans = executor.run([Task(f"n={n}", run_p1, (n, overrides, str(out / f"n{n}"),
+                                                  progress and executor.in_process))
+                         for n in resolutions])
     rows, runs = [], {}
-    for n in resolutions:
-        prob = load_deck("p1", list(overrides or []) + [f"resolution.n={n}"])
-        d = out / f"n{n}"
-        res = Simulation(prob).run(d, progress=progress, overwrite=True)
-        run = read_run(d)
+    for n, man in zip(resolutions, mans, strict=True):
+        prob = _p1_problem(n, overrides)
+        run = read_run(out / f"n{n}")
         runs[n] = (prob, run)
         for snap in run[1:]:
             m = p1_analysis.measure(snap, prob.domain.dx, prob.boundary.left)
-            m.update(n=n, wall_s=res.wall_s, steps=res.steps, particles=res.particles,
-                     energy_error=res.energy_error, variable_h=prob.sph.variable_h,
+            m.update(n=n, wall_s=man["wall_s"], steps=man["steps"], particles=man["particles"],
+                     energy_error=man["energy_error"], variable_h=prob.sph.variable_h,
                      h_factor=prob.sph.h_factor)
             rows.append(m)
     # observed order of the L1 error between successive resolutions, per output time

@@ -23,6 +23,7 @@ from ..materials import get as get_material
 from ..plots import pop_plot
 from ..reference.hugoniot import eos_functions, find_root, shock_state
 from ..solver.simulation import Simulation
+from .executor import Executor, Task
 from .reuse import finished_run
 
 # ----------------------------------------------------------------------------- problem 2
@@ -96,15 +97,40 @@ def _input_pressure(run, dx: float, interface: float) -> float:
     return float("nan")
 
 
-def study_p2(out: Path, overrides: list[str] | None = None, progress: bool = True) -> list[dict]:
+def p2_sets(U: float, material: str, deck_sets: list[str]) -> list[str]:
+    """The deck overrides of one Pop-plot point: screen state for U, the HE set, outputs."""
+    st = al_screen_state(U)
+    return [f"materials.he.from='{material}'", f"regions.0.density='{st['density']} g/cm3'",
+            f"regions.0.energy='{st['energy']} kJ/g'",
+            f"regions.0.velocity=['{U} km/s', '0 km/s']", "output.every='0.1 us'",
+            "time.end='12 us'", *deck_sets]
+
+
+def run_p2(sets: list[str], d: str, d_cj: float, progress: bool = False) -> dict:
+    """One Pop-plot point (a task of ``workflows.executor``): run the p2 deck with ``sets``
+    into d until the detonation is steady, or reuse a finished run of the same deck there;
+    its manifest."""
+    prob = load_deck("p2", sets)
+    man = finished_run(d, prob)
+    if man is None:
+        res = Simulation(prob).run(d, progress=progress, overwrite=True,
+                                   stop_when=steady_stop(d_cj, prob.domain.dx))
+        man = res.manifest
+    return man
+
+
+def study_p2(out: Path, overrides: list[str] | None = None, progress: bool = True,
+             executor: Executor | None = None) -> list[dict]:
     """Pop plot (paper problem 2): one run per screen velocity and kinetics; x* by the
     standard two-line construction (``analysis.popplot``); table, fits and figure.  P_GPa is
     the impedance-matched input pressure (``input_pressure``, the same for every kinetics);
     P_measured_GPa the mean HE pressure behind the front 1 mm into the HE.
 
     Study options among the overrides: ``explosive=tatb-1.91|hmx-1.86``,
-    ``velocities=[...]`` (km/s), ``kinetics=[...]`` (labels); the rest go to the deck."""
-    out = Path(out)
+    ``velocities=[...]`` (km/s), ``kinetics=[...]`` (labels); the rest go to the deck.
+    ``executor`` runs the points (default: one after another here)."""
+    out = Path(out).absolute()
+    executor = executor or Executor()
     out.mkdir(parents=True, exist_ok=True)
     opts, deck_sets = {}, []
     for item in overrides or []:
@@ -119,32 +145,26 @@ def study_p2(out: Path, overrides: list[str] | None = None, progress: bool = Tru
     spec = P2_EXPLOSIVES[name]
     velocities = [float(u) for u in opts.get("velocities", spec["velocities"])]
     kin = {k: v for k, v in spec["kinetics"].items() if k in opts.get("kinetics", spec["kinetics"])}
+    points = [(label, material, U) for label, material in kin.items() for U in velocities]
+    mans = executor.run([Task(f"{label}_U{U:g}", run_p2,
+                              (p2_sets(U, material, deck_sets), str(out / f"{label}_U{U:g}"),
+                               spec["d_cj"], progress and executor.in_process))
+                         for label, material, U in points])
     rows = []
-    for label, material in kin.items():
-        for U in velocities:
-            st = al_screen_state(U)
-            sets = [f"materials.he.from='{material}'", f"regions.0.density='{st['density']} g/cm3'",
-                    f"regions.0.energy='{st['energy']} kJ/g'",
-                    f"regions.0.velocity=['{U} km/s', '0 km/s']", "output.every='0.1 us'",
-                    "time.end='12 us'", *deck_sets]
-            prob = load_deck("p2", sets)
-            d = out / f"{label}_U{U:g}"
-            man = finished_run(d, prob)
-            if man is None:
-                res = Simulation(prob).run(d, progress=progress, overwrite=True,
-                                           stop_when=steady_stop(spec["d_cj"], prob.domain.dx))
-                man = res.manifest
-            run = read_run(d)
-            t, x = front_trajectory(run, prob.domain.dx)
-            rd = run_distance(t, x, P2_INTERFACE, spec["d_cj"])
-            rows.append({"kinetics": label, "U_kms": U, "P_GPa": input_pressure(U, material),
-                         "P_measured_GPa": _input_pressure(run, prob.domain.dx, P2_INTERFACE),
-                         "xstar_mm": rd.xstar, "tstar_us": rd.tstar,
-                         "xstar_speed_mm": rd.x_speed, "tstar_speed_us": rd.t_speed,
-                         "u_shock_kms": rd.u_shock, "d_final_kms": rd.d_final,
-                         "particles": man["particles"], "steps": man["steps"],
-                         "wall_s": man["wall_s"], "eos_fallbacks": man["eos_fallbacks"],
-                         "energy_error": man["energy_error"]})
+    for (label, material, U), man in zip(points, mans, strict=True):
+        prob = load_deck("p2", p2_sets(U, material, deck_sets))
+        d = out / f"{label}_U{U:g}"
+        run = read_run(d)
+        t, x = front_trajectory(run, prob.domain.dx)
+        rd = run_distance(t, x, P2_INTERFACE, spec["d_cj"])
+        rows.append({"kinetics": label, "U_kms": U, "P_GPa": input_pressure(U, material),
+                     "P_measured_GPa": _input_pressure(run, prob.domain.dx, P2_INTERFACE),
+                     "xstar_mm": rd.xstar, "tstar_us": rd.tstar,
+                     "xstar_speed_mm": rd.x_speed, "tstar_speed_us": rd.t_speed,
+                     "u_shock_kms": rd.u_shock, "d_final_kms": rd.d_final,
+                     "particles": man["particles"], "steps": man["steps"],
+                     "wall_s": man["wall_s"], "eos_fallbacks": man["eos_fallbacks"],
+                     "energy_error": man["energy_error"]})
     keys = list(rows[0])
     with (out / "pop_plot.csv").open("w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys)

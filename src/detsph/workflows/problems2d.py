@@ -26,6 +26,7 @@ from ..deck import load_deck
 from ..io import read_run
 from ..plots import field_map, front_histories
 from ..solver.simulation import Simulation
+from .executor import Executor, Task
 from .reuse import finished_run
 
 AXIS_BAND = 0.5  # mm: the axis fronts are taken over particles with y <= this
@@ -91,20 +92,39 @@ def run_variant(d: Path, prob, acceptor: int, progress: bool) -> tuple[dict, np.
     return res.manifest, hist
 
 
-def study_2d(problem: str, out: Path, overrides: list[str] | None = None,
-             progress: bool = True, variants: list[str] | None = None) -> list[dict]:
-    """Run the variants of paper problem 3, 4, 5 or 6 and write its outcomes and figures."""
+def variant_problem(problem: str, name: str, overrides: list[str] | None = None):
+    """The problem of one variant of a study and the index of its acceptor material."""
     spec = PROBLEMS_2D[problem]
-    out = Path(out)
+    prob = load_deck(spec["deck"], [*spec["variants"][name], *(overrides or [])])
+    return prob, list(prob.materials).index("sample")
+
+
+def variant_task(problem: str, name: str, overrides: list[str], d: str,
+                 progress: bool = False) -> tuple[dict, np.ndarray]:
+    """``run_variant`` from plain arguments (a task of ``workflows.executor``)."""
+    prob, acceptor = variant_problem(problem, name, overrides)
+    return run_variant(Path(d), prob, acceptor, progress)
+
+
+def study_2d(problem: str, out: Path, overrides: list[str] | None = None,
+             progress: bool = True, variants: list[str] | None = None,
+             executor: Executor | None = None) -> list[dict]:
+    """Run the variants of paper problem 3, 4, 5 or 6 and write its outcomes and figures;
+    ``executor`` runs the variants (default: one after another here)."""
+    spec = PROBLEMS_2D[problem]
+    out = Path(out).absolute()
     out.mkdir(parents=True, exist_ok=True)
+    executor = executor or Executor()
     names = variants or list(spec["variants"])
+    done = executor.run([Task(name, variant_task,
+                              (problem, name, list(overrides or []),
+                               str(out / name.replace("=", "_")),
+                               progress and executor.in_process)) for name in names])
     rows, hists = [], {}
-    for name in names:
-        prob = load_deck(spec["deck"], [*spec["variants"][name], *(overrides or [])])
+    for name, (man, hist) in zip(names, done, strict=True):
+        prob, acceptor = variant_problem(problem, name, overrides)
         mats = list(prob.materials)
-        acceptor = mats.index("sample")
         d = out / name.replace("=", "_")
-        man, hist = run_variant(d, prob, acceptor, progress)
         hists[name] = hist
         run = read_run(d)  # read lazily: run 2 of problem 3 holds 330,000 particles a snapshot
         last = run[-1]

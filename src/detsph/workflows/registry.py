@@ -1,5 +1,6 @@
 """The studies ``detsph study NAME`` runs: a plain table of name -> function(out, overrides,
-progress) -> rows."""
+progress, executor=None) -> rows (``executor``: a ``workflows.executor.Executor``, how the
+independent variants run: serially, in N processes or on a Dask cluster)."""
 
 from __future__ import annotations
 
