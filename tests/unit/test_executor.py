@@ -1,0 +1,115 @@
+"""The variant executor of the studies (``workflows.executor``): results in task order whatever
+order the tasks finish in, the Numba thread count split so the cores are not oversubscribed,
+and a failing variant reported by name (its own exception as the cause), in this process and
+in spawned worker processes."""
+
+import os
+import sys
+import time
+from pathlib import Path
+
+import numba
+import pytest
+
+from detsph.errors import DeckError, VariantError
+from detsph.workflows import executor as ex
+from detsph.workflows.executor import Executor, Task
+
+
+# task functions: module level, so that a spawned worker can import them
+def _report(value, delay: float = 0.0):
+    time.sleep(delay)
+    return value, numba.get_num_threads(), os.getpid()
+
+
+def _fail(message: str):
+    raise ValueError(message)
+
+
+def _mark(folder: str, name: str, delay: float):
+    time.sleep(delay)
+    (Path(folder) / name).write_text("ran")
+    return name
+
+
+class _Stubborn(RuntimeError):
+    """Like solver.simulation.RunInterrupted: its constructor does not take its message, so it
+    cannot be unpickled as it is."""
+
+    def __init__(self, signum: int, where: str):
+        self.signum = signum
+        super().__init__(f"stopped by signal {signum} at {where}")
+
+
+def _stubborn():
+    raise _Stubborn(15, "step 7")
+
+
+def test_thread_split(monkeypatch):
+    monkeypatch.setattr(numba.config, "NUMBA_NUM_THREADS", 16)
+    assert ex.thread_budget() == 16
+    assert ex.thread_budget(4) == 4 and ex.thread_budget(100) == 16  # --threads, capped
+    assert ex.threads_per_task(1) == 16
+    assert ex.threads_per_task(3) == 5
+    assert ex.threads_per_task(3, threads=8) == 2  # --threads is the budget of the study
+    assert ex.threads_per_task(32) == 1  # never fewer than one
+    with pytest.raises(DeckError, match="--jobs"):
+        Executor(jobs=0)
+
+
+def test_serial_runs_in_process_in_order_and_logs_each_variant():
+    lines = []
+    e = Executor(log=lines.append)
+    assert e.in_process and not Executor(jobs=2).in_process
+    out = e.run([Task("a", _report, (1,)), Task("b", _report, (2,))])
+    assert [r[0] for r in out] == [1, 2] and {r[2] for r in out} == {os.getpid()}
+    assert lines[0] == "variant a started (1 of 2)" and lines[1].startswith("variant a finished")
+    assert lines[2] == "variant b started (2 of 2)" and lines[3].startswith("variant b finished")
+
+
+def test_serial_failure_names_the_variant_and_stops(tmp_path):
+    tasks = [Task("ok", _mark, (str(tmp_path), "ok", 0.0)), Task("delta=0.3", _fail, ("boom",)),
+             Task("after", _mark, (str(tmp_path), "after", 0.0))]
+    with pytest.raises(VariantError, match=r"variant 'delta=0.3' failed: ValueError: boom") as e:
+        Executor().run(tasks)
+    assert e.value.variant == "delta=0.3" and isinstance(e.value.__cause__, ValueError)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ok"]  # nothing started after it
+
+
+def test_processes_keep_task_order_and_split_threads():
+    """The first task finishes last: the results still come in task order, each from a spawned
+    worker (not this process) running with budget // jobs Numba threads."""
+    lines = []
+    tasks = [Task(f"v{k}", _report, (k, d)) for k, d in enumerate((4.0, 0.0, 0.0))]
+    out = Executor(jobs=2, threads=2, log=lines.append).run(tasks)
+    assert [r[0] for r in out] == [0, 1, 2]
+    assert {r[1] for r in out} == {ex.threads_per_task(2, threads=2)} == {1}
+    assert os.getpid() not in {r[2] for r in out} and len({r[2] for r in out}) == 2
+    finished = [ln.split()[1] for ln in lines if " finished in " in ln]
+    assert sorted(finished) == ["v0", "v1", "v2"] and finished[-1] == "v0"  # completion order
+    started = [ln for ln in lines if " started " in ln]
+    assert len(started) == 3 and "2 processes x 1 threads" in started[0]
+
+
+def test_process_failure_names_the_variant_and_cancels_the_rest(tmp_path):
+    tasks = [Task("bad one", _fail, ("no such material",)),
+             *[Task(f"m{k}", _mark, (str(tmp_path), f"m{k}", 0.5)) for k in range(6)]]
+    with pytest.raises(VariantError, match="variant 'bad one' failed: ValueError: no such") as e:
+        Executor(jobs=2).run(tasks)
+    assert isinstance(e.value.cause, ValueError) and "Traceback" not in str(e.value)
+    # variants queued behind the failure were cancelled (at most the pool's look-ahead ran)
+    assert len(list(tmp_path.iterdir())) < 6
+
+
+def test_an_unpicklable_worker_error_still_names_the_variant_and_keeps_its_signal():
+    with pytest.raises(VariantError, match=r"variant 'p' failed: RuntimeError: _Stubborn: "
+                                           r"stopped by signal 15 at step 7") as e:
+        Executor(jobs=2).run([Task("p", _stubborn), Task("q", _report, (0,))])
+    assert e.value.cause.signum == 15
+
+
+def test_scheduler_without_the_cluster_extra_is_a_clear_error(monkeypatch):
+    monkeypatch.setitem(sys.modules, "distributed", None)  # import distributed -> ImportError
+    with pytest.raises(DeckError, match=r"--scheduler needs the cluster extra: "
+                                        r"pip install 'detsph\[cluster\]'"):
+        Executor(scheduler="tcp://127.0.0.1:8786").run([Task("a", _report, (1,))])
