@@ -1,6 +1,7 @@
 """The command line as a user meets it: a run's output contract, info, plot, clean errors."""
 
 import json
+import re
 import subprocess
 import sys
 import tomllib
@@ -46,3 +47,16 @@ def test_bad_deck_value_is_a_clear_error(tmp_path):
     assert "[sph.alpha]" in r.stderr and "expected a number" in r.stderr
     r = _cli("run", "no_such_problem", "--out", str(tmp_path))
     assert r.returncode == 2 and "not found" in r.stderr
+
+
+def test_study_jobs_failure_names_the_variant(tmp_path):
+    """A variant that fails in a worker process is reported by name on one line (the exit
+    status of a deck error), not with a worker's traceback; --jobs must be positive."""
+    r = _cli("study", "p5", "--out", str(tmp_path), "--jobs", "2", "--set", "sph.alpha=one")
+    assert r.returncode == 2, r.stderr
+    assert "Traceback" not in r.stderr
+    # both variants fail; the first to come back is reported
+    assert re.search(r"variant 'delta=0\.[24]' failed: DeckError: .*\[sph\.alpha\]", r.stderr)
+    assert "(1 of 2, 2 processes x " in r.stderr or "(2 of 2, 2 processes x " in r.stderr
+    r = _cli("study", "p5", "--out", str(tmp_path), "--jobs", "0")
+    assert r.returncode == 2 and "must be at least 1" in r.stderr
