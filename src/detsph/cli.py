@@ -225,6 +225,9 @@ def _variant_failed(exc: VariantError) -> int:
     else:
         raise exc
     print(f"detsph: error: {exc}", file=sys.stderr)
+    if code > 128:
+        print("detsph: run the study again to go on: its finished variants are reused",
+              file=sys.stderr)
     return code
 
 
