@@ -8,10 +8,11 @@ import os
 
 import pytest
 
-from detsph.workflows.executor import Executor, threads_per_task
+from detsph.errors import DeckError, VariantError
+from detsph.workflows.executor import Executor, Task, threads_per_task
 from detsph.workflows.p1 import study_p1
 from detsph.workflows.p2 import study_p2
-from detsph.workflows.problems2d import study_2d
+from detsph.workflows.problems2d import study_2d, variant_task
 
 
 def test_study_p2_pipeline_and_pop_plot_trend(tmp_path):
@@ -113,8 +114,17 @@ def test_study_on_a_dask_cluster_matches_the_serial_one(p5_serial, tmp_path):
         lines = []
         study_2d("p5", tmp_path, P5_COARSE, progress=False,
                  executor=Executor(scheduler=cluster.scheduler_address, log=lines.append))
-    assert _table(tmp_path / "outcomes.csv") == _table(p5_serial / "outcomes.csv")
-    assert (tmp_path / "history.csv").read_text() == (p5_serial / "history.csv").read_text()
-    threads = {_manifest(tmp_path / v)["numba_threads"] for v in ("delta_0.2", "delta_0.4")}
-    assert threads == {max(1, (os.cpu_count() or 1) // 2)}  # the host's cores over its 2 workers
-    assert sum(" finished in " in ln for ln in lines) == 2
+        assert _table(tmp_path / "outcomes.csv") == _table(p5_serial / "outcomes.csv")
+        assert (tmp_path / "history.csv").read_text() == \
+            (p5_serial / "history.csv").read_text()
+        threads = {_manifest(tmp_path / v)["numba_threads"] for v in ("delta_0.2", "delta_0.4")}
+        assert threads == {max(1, (os.cpu_count() or 1) // 2)}  # host cores over its 2 workers
+        assert sum(" finished in " in ln for ln in lines) == 2
+        # a variant failing on a worker comes back named, with the deck error as its cause
+        bad = Task("bad deck", variant_task, ("p5", "delta=0.2", [*P5_COARSE, "sph.alpha=one"],
+                                              str(tmp_path / "bad"), False))
+        good = Task("good", variant_task, ("p5", "delta=0.2", P5_COARSE,
+                                           str(tmp_path / "delta_0.2"), False))
+        with pytest.raises(VariantError, match="variant 'bad deck' failed: DeckError") as e:
+            Executor(scheduler=cluster.scheduler_address).run([bad, good])
+        assert isinstance(e.value.cause, DeckError)
