@@ -3,11 +3,21 @@
     detsph run DECK --out DIR [--set key=value ...]   run a deck (a path or a shipped name: p1)
                [--restart] [--checkpoint-every S]  continue from the last checkpoint
     detsph study p1|...|p6 --out DIR [--set key=value ...] a problem's study (figures, tables)
+               [--jobs N] [--scheduler ADDRESS]    variants in N processes / on a Dask cluster
     detsph verify [--quick|--full] [--out DIR]        verification suite and report
     detsph calibrate mk --explosive E --out DIR       fit MK-R to a Pop plot (once per HE)
+               [--jobs N] [--scheduler ADDRESS]    the points of an iteration in parallel
     detsph info DIR                                   a run's manifest and snapshots
-    detsph plot DIR --field W|rho|p|e|v [--time T]    a particle field map (PNG)
+    detsph plot DIR --field W|rho|p|v|e|material [--time T]  an SPH-rendered field map (PNG)
+               [--scatter] [--unit cm|mm] [--mirror]   particles instead; axis unit; reflect
+               [--movie OUT.gif|OUT.mp4]              the field over all snapshots
     detsph materials                                  the shipped material sets and sources
+
+A study's variants are independent runs, each in its own folder under --out.  ``--jobs N``
+runs them in N processes with (threads // N) Numba threads each (``--threads``, default all
+cores, is the budget of the whole study); ``--scheduler ADDRESS`` sends them to a Dask
+cluster (the ``cluster`` extra; the workers must see --out at the same path).  The tables and
+figures are the same as a serial study's, and a study run again reuses its finished variants.
 """
 
 from __future__ import annotations
@@ -18,14 +28,17 @@ import sys
 from pathlib import Path
 
 import numba
+import numpy as np
 
 from . import materials
+from .analysis.render import FIELD_LABELS
 from .deck import load_deck
-from .errors import DeckError, InstabilityError
+from .errors import DeckError, InstabilityError, VariantError
 from .io import read_run
-from .plots import field_map
+from .plots import LENGTH_SCALE, field_map, field_movie
 from .solver.simulation import RunInterrupted, Simulation
 from .workflows.calibrate import calibrate_mk, format_result
+from .workflows.executor import Executor, stderr_log
 from .workflows.registry import STUDIES
 from .workflows.verify import run_verify
 
@@ -42,16 +55,24 @@ def cmd_run(a) -> int:
           f"output -> {a.out}", file=sys.stderr)
     res = sim.run(a.out, progress=not a.quiet, overwrite=a.overwrite, restart=a.restart,
                   checkpoint_every=a.checkpoint_every)
-    print(f"detsph: done: {res.steps} steps in {res.wall_s:.1f} s, "
-          f"{res.updates_per_s:.3g} particle-updates/s, energy error {res.energy_error:+.2e}; "
-          f"results in {a.out}", file=sys.stderr)
+    if a.quiet:  # otherwise the progress reporter has printed this summary
+        print(f"detsph: done: {res.steps} steps in {res.wall_s:.1f} s, "
+              f"{res.updates_per_s:.3g} particle-updates/s, energy error "
+              f"{res.energy_error:+.2e}", file=sys.stderr)
+    print(f"detsph: results in {a.out}", file=sys.stderr)
     return 0
+
+
+def _executor(a) -> Executor:
+    """How a study runs its variants (``--jobs``, ``--scheduler``, ``--threads``)."""
+    return Executor(jobs=a.jobs, scheduler=a.scheduler, threads=a.threads,
+                    log=None if a.quiet else stderr_log)
 
 
 def cmd_study(a) -> int:
     if a.problem not in STUDIES:
         raise DeckError(f"no study for '{a.problem}'; available: {', '.join(STUDIES)}")
-    rows = STUDIES[a.problem](Path(a.out), a.set, progress=not a.quiet)
+    rows = STUDIES[a.problem](Path(a.out), a.set, progress=not a.quiet, executor=_executor(a))
     keys = {"p1": ("n", "t", "front_half_err", "front_075_err", "peak_ratio", "plateau_err",
                    "p_surface_err", "l1_p", "l1_order", "wall_s"),
             "p2": ("kinetics", "U_kms", "P_GPa", "xstar_mm", "tstar_us", "xstar_speed_mm",
@@ -78,7 +99,8 @@ def cmd_verify(a) -> int:
 
 def cmd_calibrate(a) -> int:
     res = calibrate_mk(Path(a.out), a.explosive, Path(a.target) if a.target else None,
-                       n=a.n, iterations=a.iterations, progress=not a.quiet)
+                       n=a.n, iterations=a.iterations, progress=not a.quiet,
+                       executor=_executor(a))
     print(format_result(res))
     print(f"calibration record: {Path(a.out) / 'calibration.json'}", file=sys.stderr)
     return 0
@@ -106,13 +128,31 @@ def cmd_info(a) -> int:
     return 0
 
 
+def _inert_names(run) -> list[str]:
+    """Names of the run's inert materials (drawn grey on a W map), from its resolved deck."""
+    deck = Path(run.path) / "deck.toml"
+    if not deck.is_file():
+        return []
+    prob = load_deck(deck)
+    return [name for name, m in prob.materials.items() if not m.is_explosive]
+
+
 def cmd_plot(a) -> int:
     run = read_run(a.dir)
     if len(run) == 0:
         raise DeckError(f"{a.dir}: the run has no snapshot yet")
+    inert = _inert_names(run) if a.field == "W" else []
+    if a.movie:
+        print(field_movie(run, a.field, Path(a.movie), fps=a.fps, grey_materials=inert,
+                          unit=a.unit, mirror=a.mirror))
+        return 0
     snap = run.at(a.time) if a.time is not None else run[-1]
-    out = Path(a.output or Path(a.dir) / f"{a.field}_t{snap.t:g}.png")
-    field_map(snap, a.field, out)
+    kind = "particles" if a.scatter else "map"
+    out = Path(a.output or Path(a.dir) / f"{a.field}_{kind}_t{snap.t:g}.png")
+    grey = np.isin(snap.material, [snap.material_names.index(m) for m in inert
+                                   if m in snap.material_names])
+    field_map(snap, a.field, out, grey=grey if grey.any() else None, scatter=a.scatter,
+              unit=a.unit, mirror=a.mirror)
     print(out)
     return 0
 
@@ -124,6 +164,22 @@ def cmd_materials(a) -> int:
               f"{', explosive' if m.is_explosive else ''}: {m.description}\n"
               f"{'':20s} source: {m.source}")
     return 0
+
+
+def _positive(text: str) -> int:
+    n = int(text)
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, not {n}")
+    return n
+
+
+def _parallel_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--jobs", type=_positive, default=1, metavar="N",
+                   help="run the independent variants in N processes (default 1), with "
+                   "max(1, threads // N) Numba threads each")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="send the variants to the Dask cluster at ADDRESS (tcp://host:8786; "
+                   "needs detsph[cluster]; the workers must share --out's filesystem)")
 
 
 def parser() -> argparse.ArgumentParser:
@@ -147,6 +203,7 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--out", required=True)
     s.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     s.add_argument("--quiet", action="store_true")
+    _parallel_options(s)
     s.set_defaults(func=cmd_study)
     v = sub.add_parser("verify", help="run the verification suite and write its report")
     g = v.add_mutually_exclusive_group()
@@ -162,20 +219,51 @@ def parser() -> argparse.ArgumentParser:
     c.add_argument("--n", type=int, default=1500, help="particles along x (default 1500)")
     c.add_argument("--iterations", type=int, default=3)
     c.add_argument("--quiet", action="store_true")
+    _parallel_options(c)
     c.set_defaults(func=cmd_calibrate)
     i = sub.add_parser("info", help="print a run's manifest and snapshots")
     i.add_argument("dir")
     i.add_argument("--json", action="store_true", help="also print the full manifest")
     i.set_defaults(func=cmd_info)
-    p = sub.add_parser("plot", help="particle field map of a snapshot")
+    p = sub.add_parser("plot", help="a field map of a snapshot, rendered with the SPH kernel, "
+                       "or a movie of it")
     p.add_argument("dir")
-    p.add_argument("--field", default="p", choices=("W", "rho", "p", "e", "v", "h"))
+    p.add_argument("--field", default="p", choices=tuple(FIELD_LABELS),
+                   help="W, rho, p, e, v (= |v|), h, c or material (default p)")
     p.add_argument("--time", type=float, help="snapshot nearest this time (us); default last")
-    p.add_argument("--output", help="PNG path")
+    p.add_argument("--output", help="PNG path (default DIR/<field>_map_t<T>.png)")
+    p.add_argument("--scatter", action="store_true",
+                   help="draw the particles themselves instead of the rendered field")
+    p.add_argument("--unit", default="cm", choices=tuple(LENGTH_SCALE),
+                   help="axis length unit (default cm, the paper's)")
+    p.add_argument("--mirror", action="store_true",
+                   help="reflect about y = 0 (the symmetry plane) to show the whole charge")
+    p.add_argument("--movie", metavar="OUT.gif|OUT.mp4",
+                   help="animate the field over all snapshots instead")
+    p.add_argument("--fps", type=int, default=6, help="movie frames per second (default 6)")
     p.set_defaults(func=cmd_plot)
     m = sub.add_parser("materials", help="list the shipped material sets")
     m.set_defaults(func=cmd_materials)
     return ap
+
+
+def _variant_failed(exc: VariantError) -> int:
+    """A study's variant failed: one line naming it for the errors a user can act on (the
+    exit status of the error itself); anything else is a bug and keeps its traceback."""
+    cause = exc.cause
+    if isinstance(cause, DeckError | FileNotFoundError | FileExistsError):
+        code = 2
+    elif isinstance(cause, InstabilityError):
+        code = 3
+    elif getattr(cause, "signum", None):
+        code = 128 + cause.signum
+    else:
+        raise exc
+    print(f"detsph: error: {exc}", file=sys.stderr)
+    if code > 128:
+        print("detsph: run the study again to go on: its finished variants are reused",
+              file=sys.stderr)
+    return code
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -189,6 +277,8 @@ def main(argv: list[str] | None = None) -> int:
     except InstabilityError as exc:
         print(f"detsph: the run became unstable: {exc}", file=sys.stderr)
         return 3
+    except VariantError as exc:
+        return _variant_failed(exc)
     except RunInterrupted as exc:
         print(f"detsph: {exc}", file=sys.stderr)
         return 128 + exc.signum
