@@ -105,6 +105,11 @@ def test_steadiness_rejects_a_dying_front():
     assert not s2.steady and s2.run < 5.0
     late_decay = np.where(t < 1, 8.8 * t, 8.8 + 4.0 * (t - 1))  # slows to 4 km/s at 8.8 mm
     assert not d2.steadiness(t, late_decay, 8.82).steady
+    # a steady front that reaches the far face at 15 mm, which then flies off at 4 km/s
+    fly_off = np.where(t < 15 / 8.8, 8.8 * t, 15.0 + 4.0 * (t - 15 / 8.8))
+    assert not d2.steadiness(t, fly_off, 8.82).steady  # the fly-off timed as the front
+    s3 = d2.steadiness(t, fly_off, 8.82, x_end=15.0)
+    assert s3.steady and s3.speed == pytest.approx(8.8, rel=0.01)
 
 
 def test_dead_zone_and_fronts_on_a_constructed_field():

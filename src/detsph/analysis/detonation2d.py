@@ -83,12 +83,17 @@ class Steadiness:
 
 
 def steadiness(t: np.ndarray, x: np.ndarray, d_cj: float, span: float = 5.0,
-               tol: float = 0.05) -> Steadiness:
+               tol: float = 0.05, x_end: float | None = None) -> Steadiness:
     """Steady-detonation test on a reaction-front history x(t) (NaN where no front yet).
 
     The speed is span / (time the running maximum of x took over its last ``span``): the
     clock stops when the front first reaches its final position, so a front that arrives at
-    the end of the sample early is not penalised, and one that decays is."""
+    the end of the sample early is not penalised, and one that decays is.  ``x_end``: the
+    sample's far face; the front is clipped there, because once the detonation has arrived,
+    the burnt far face flies off at the (slower) free-surface speed and would be timed as the
+    front (seen in the gap test, docs/guide.md)."""
+    if x_end is not None:
+        x = np.minimum(np.asarray(x, float), x_end)
     ok = np.isfinite(np.asarray(x, float))
     if ok.sum() < 3:
         return Steadiness(False, math.nan, 0.0)

@@ -30,6 +30,10 @@ from .executor import Executor, Task
 from .reuse import finished_run
 
 AXIS_BAND = 0.5  # mm: the axis fronts are taken over particles with y <= this
+#: the detonation has arrived when its axis front is this many dx from the acceptor's far face:
+#: the run stops there, and the steadiness test clips the front there (past it the free face
+#: releases, the last particles burn late, and the burnt face flies off at about 4 km/s)
+ARRIVAL_DX = 3
 
 #: problem -> deck, variants (name -> overrides), field drawn, times of the field maps
 PROBLEMS_2D = {
@@ -90,7 +94,7 @@ def run_variant(d: Path, prob, acceptor: int, progress: bool) -> tuple[dict, np.
     far_end = max(r.x[1] for r in prob.regions if r.material == list(prob.materials)[acceptor])
 
     def arrived(sim) -> bool:  # the detonation has reached the far end of the acceptor
-        return d2.reaction_front(sim.particles, acceptor, AXIS_BAND) >= far_end - 3 * \
+        return d2.reaction_front(sim.particles, acceptor, AXIS_BAND) >= far_end - ARRIVAL_DX * \
             prob.domain.dx
     res = Simulation(prob).run(d, progress=progress, overwrite=True, monitor=mon,
                                stop_when=arrived)
@@ -129,6 +133,7 @@ def study_2d(problem: str, out: Path, overrides: list[str] | None = None,
                                str(out / name.replace("=", "_")),
                                progress and executor.in_process)) for name in names])
     rows, hists = [], {}
+    label = f"problem {problem[1:]}" if problem[1:].isdigit() else f"{problem} study"
     for name, (man, hist) in zip(names, done, strict=True):
         prob, acceptor = variant_problem(problem, name, overrides)
         mats = list(prob.materials)
@@ -138,8 +143,9 @@ def study_2d(problem: str, out: Path, overrides: list[str] | None = None,
         last = run[-1]
         mat = prob.materials["sample"]
         d_cj = mat.burn.D
-        st = d2.steadiness(hist[:, 0], hist[:, 1], d_cj)
         start = min(r.x[0] for r in prob.regions if r.material == "sample")
+        far = max(r.x[1] for r in prob.regions if r.material == "sample")
+        st = d2.steadiness(hist[:, 0], hist[:, 1], d_cj, x_end=far - ARRIVAL_DX * prob.domain.dx)
         rows.append({
             "variant": name, "steady_detonation": st.steady,
             "burned_fraction": d2.burned_fraction(last, acceptor),
@@ -160,7 +166,7 @@ def study_2d(problem: str, out: Path, overrides: list[str] | None = None,
             s = run.at(t)
             y, xd, xs = d2.front_curves(s, acceptor, 2.0 * prob.domain.dx)
             field_map(s, spec["field"], out / f"{d.name}_{spec['field']}_t{t:g}.png",
-                      f"problem {problem[1:]}, {name}: {spec['field']} at t = {t:g} us",
+                      f"{label}, {name}: {spec['field']} at t = {t:g} us",
                       fronts=[("detonation front (W = 1/2)", xd, y),
                               ("shock front (p = 1 GPa)", xs, y)],
                       grey=~explosive[s.material] if spec["field"] == "W" else None)
