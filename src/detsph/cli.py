@@ -2,7 +2,7 @@
 
     detsph run DECK --out DIR [--set key=value ...]   run a deck (a path or a shipped name: p1)
                [--restart] [--checkpoint-every S]  continue from the last checkpoint
-    detsph study p1|...|p6 --out DIR [--set key=value ...] a problem's study (figures, tables)
+    detsph study p1|...|p6|gap --out DIR [--set k=v ...] a problem's study (figures, tables)
                [--jobs N] [--scheduler ADDRESS]    variants in N processes / on a Dask cluster
     detsph verify [--quick|--full] [--out DIR]        verification suite and report
     detsph calibrate mk --explosive E --out DIR       fit MK-R to a Pop plot (once per HE)
@@ -198,7 +198,7 @@ def parser() -> argparse.ArgumentParser:
                    help="wall-clock seconds between checkpoints (default 600)")
     r.add_argument("--quiet", action="store_true", help="no progress line")
     r.set_defaults(func=cmd_run)
-    s = sub.add_parser("study", help="run a problem's study (p1 ... p6)")
+    s = sub.add_parser("study", help="run a problem's study (p1 ... p6, gap)")
     s.add_argument("problem")
     s.add_argument("--out", required=True)
     s.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
