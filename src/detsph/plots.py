@@ -122,13 +122,15 @@ def _figure_for(extent, mirror: bool):
 
 
 def _fronts(ax, fronts, scale: float, mirror: bool) -> None:
-    for (label, fx, fy), style in zip(fronts, ("r-", "w--", "m:"), strict=False):
+    for (label, fx, fy), style in zip(fronts, ("r-", "m--", "c:"), strict=False):
         fx, fy = np.asarray(fx) * scale, np.asarray(fy) * scale
         ax.plot(fx, fy, style, lw=1.2, label=label)
         if mirror:
             ax.plot(fx, -fy, style, lw=1.2)
     if len(fronts):
-        ax.legend(loc="lower right", fontsize=7, framealpha=0.6)
+        # below the axes, so that it never hides the field
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=len(fronts), fontsize=7,
+                  frameon=False)
 
 
 def field_map(snap, field: str, path: Path, title: str = "", fronts=(), grey=None,
@@ -154,7 +156,7 @@ def field_map(snap, field: str, path: Path, title: str = "", fronts=(), grey=Non
     ax.set_aspect("equal")
     ax.set_title(title or f"{_label(field)} at t = {snap.t:.4g} us", fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=130)
+    fig.savefig(path, dpi=130, bbox_inches="tight")
     plt.close(fig)
     return path
 
