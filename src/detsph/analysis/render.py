@@ -8,7 +8,7 @@ volume it covers):
 
 so a constant is reproduced exactly, also next to a free surface or a symmetry plane where the
 kernel sees particles on one side only.  Empty space stays empty: a point is covered when a
-particle lies within ``COVER`` times its own spacing s_i = sqrt(V_i) (the side of the area it
+particle lies within ``COVER`` (0.9) times its own spacing s_i = sqrt(V_i) (the side of the area it
 stands for, but never beyond its kernel's reach 2 h_i); elsewhere the image is blank (NaN)
 rather than smeared out to the kernel's 2h reach.  Each material's share of the kernel
 weight, f_k(r), is returned too; its 1/2 contour is the material interface.  A field can be
@@ -37,8 +37,10 @@ from ..kernels import SUPPORT, w_cubic
 from ..neighbors import bin_particles
 
 #: a point is covered when some particle lies within COVER * sqrt(m/rho) of it: a lattice
-#: particle stands for a square of side dx, whose corners are 0.71 dx from it
-COVER = 0.75
+#: particle stands for a square of side dx, whose corners are 0.71 dx from it; 0.9 leaves room
+#: for a disordered lattice (at 0.75 crushed foam showed uncovered pixels) and still blanks any
+#: gap wider than 1.8 spacings
+COVER = 0.9
 
 #: the longest side of a default image, in pixels
 MAX_PIXELS = 1600
