@@ -46,6 +46,12 @@ COVER = 0.9
 MAX_PIXELS = 1600
 
 
+def coverage_reach(vol: np.ndarray, h: np.ndarray) -> np.ndarray:
+    """How far each particle covers: COVER times its spacing sqrt(V), at most its kernel's
+    reach 2h (a torn particle at the density floor claims a huge area but reaches no further)."""
+    return np.minimum(COVER * np.sqrt(vol), SUPPORT * np.asarray(h))
+
+
 @njit(parallel=True)
 def _interpolate(px, py, x, h, vol, reach2, vals, subset, mat, nmat, order, start, lo_x, lo_y,
                  cell, ncx, ncy):
@@ -100,9 +106,10 @@ def interpolate(x: np.ndarray, h: np.ndarray, vol: np.ndarray, values: np.ndarra
     """The normalised interpolant of particle ``values`` ((N,) or (N, k)) at ``points`` (M, 2).
 
     ``x`` (N, 2) positions, ``h`` smoothing lengths, ``vol`` the particle areas m/rho;
-    ``material`` (N,) indices below ``nmat``; ``subset`` (N,) bool: average over these
-    particles only.  Returns (values (M,) or (M, k) with NaN where not covered or where the
-    subset has no weight, material shares (M, nmat), subset share (M,), covered (M,) bool).
+    ``material`` (N,) indices (nmat is raised to cover them all); ``subset`` (N,) bool:
+    average over these particles only.  Returns (values (M,) or (M, k) with NaN where not
+    covered or where the subset has no weight, material shares (M, nmat), subset share (M,),
+    covered (M,) bool).
     """
     x = np.ascontiguousarray(x, np.float64)
     pts = np.ascontiguousarray(points, np.float64).reshape(-1, 2)
@@ -116,9 +123,7 @@ def interpolate(x: np.ndarray, h: np.ndarray, vol: np.ndarray, values: np.ndarra
     sub = np.ones(n, np.bool_) if subset is None else np.asarray(subset, np.bool_)
     h = np.ascontiguousarray(h, np.float64)
     vol = np.ascontiguousarray(vol, np.float64)
-    # a particle covers points within COVER of its spacing, at most its kernel's reach (a
-    # torn particle at the density floor claims a huge area but reaches no further than 2h)
-    reach2 = np.minimum(COVER * COVER * vol, (SUPPORT * h) ** 2)
+    reach2 = coverage_reach(vol, h) ** 2
     # a cell holds every particle that can reach a point in it or its 8 neighbours
     cell = max(SUPPORT * float(h.max()), 1e-300)
     lo = x.min(axis=0)
@@ -170,8 +175,7 @@ class FieldImage:
 
 def image_extent(snap, pad: float | None = None):
     """(x0, x1, y0, y1) in mm: the particles' bounding box grown by the largest spacing."""
-    reach = np.minimum(COVER * np.sqrt(snap.mass / snap.rho), SUPPORT * snap.h)
-    pad = float(reach.max()) if pad is None else pad
+    pad = float(coverage_reach(snap.mass / snap.rho, snap.h).max()) if pad is None else pad
     lo, hi = snap.x.min(axis=0) - pad, snap.x.max(axis=0) + pad
     return float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1])
 
@@ -197,12 +201,11 @@ def render(snap, field: str, extent=None, pixels: tuple[int, int] | None = None,
     ys = extent[2] + (np.arange(ny) + 0.5) * (extent[3] - extent[2]) / ny
     gx, gy = np.meshgrid(xs, ys)
     vals = np.zeros(snap.n) if field == "material" else particle_values(snap, field)
-    nmat = max(len(snap.material_names), int(snap.material.max()) + 1)
     out, frac, share, covered = interpolate(
         snap.x, snap.h, snap.mass / snap.rho, vals, np.column_stack([gx.ravel(), gy.ravel()]),
-        snap.material, nmat, subset)
+        snap.material, len(snap.material_names), subset)
     shape = (ny, nx)
-    fractions = frac.T.reshape(nmat, ny, nx)
+    fractions = frac.T.reshape(frac.shape[1], ny, nx)
     covered = covered.reshape(shape)
     values = out.reshape(shape)
     if field == "material":
@@ -216,7 +219,7 @@ def line_profile(snap, field: str, a, b, n: int, subset: np.ndarray | None = Non
     a, b = np.asarray(a, float), np.asarray(b, float)
     s = np.linspace(0.0, 1.0, n)
     pts = a[None, :] + s[:, None] * (b - a)[None, :]
-    nmat = max(len(snap.material_names), int(snap.material.max()) + 1)
     out, _, _, _ = interpolate(snap.x, snap.h, snap.mass / snap.rho,
-                               particle_values(snap, field), pts, snap.material, nmat, subset)
+                               particle_values(snap, field), pts, snap.material,
+                               len(snap.material_names), subset)
     return s * float(np.hypot(*(b - a))), out

@@ -84,6 +84,13 @@ def _history_path(d: Path) -> Path:
     return d / "front_history.csv"
 
 
+def acceptor_span(prob) -> tuple[float, float]:
+    """(start, arrival) x of the acceptor ("sample") on the axis: its near face, and the
+    position ARRIVAL_DX spacings before its far face where the detonation counts as arrived."""
+    xs = [r.x for r in prob.regions if r.material == "sample"]
+    return min(x[0] for x in xs), max(x[1] for x in xs) - ARRIVAL_DX * prob.domain.dx
+
+
 def run_variant(d: Path, prob, acceptor: int, progress: bool) -> tuple[dict, np.ndarray]:
     """Run one variant into d (or reuse a finished run of the same deck there): its manifest
     and front history (t, x_detonation, x_shock, burned_fraction)."""
@@ -91,11 +98,10 @@ def run_variant(d: Path, prob, acceptor: int, progress: bool) -> tuple[dict, np.
     if man is not None and _history_path(d).is_file():
         return man, np.loadtxt(_history_path(d), delimiter=",", skiprows=1, ndmin=2)
     mon = FrontMonitor(acceptor)
-    far_end = max(r.x[1] for r in prob.regions if r.material == list(prob.materials)[acceptor])
+    _, arrival = acceptor_span(prob)
 
     def arrived(sim) -> bool:  # the detonation has reached the far end of the acceptor
-        return d2.reaction_front(sim.particles, acceptor, AXIS_BAND) >= far_end - ARRIVAL_DX * \
-            prob.domain.dx
+        return d2.reaction_front(sim.particles, acceptor, AXIS_BAND) >= arrival
     res = Simulation(prob).run(d, progress=progress, overwrite=True, monitor=mon,
                                stop_when=arrived)
     hist = mon.array()
@@ -143,9 +149,8 @@ def study_2d(problem: str, out: Path, overrides: list[str] | None = None,
         last = run[-1]
         mat = prob.materials["sample"]
         d_cj = mat.burn.D
-        start = min(r.x[0] for r in prob.regions if r.material == "sample")
-        far = max(r.x[1] for r in prob.regions if r.material == "sample")
-        st = d2.steadiness(hist[:, 0], hist[:, 1], d_cj, x_end=far - ARRIVAL_DX * prob.domain.dx)
+        start, arrival = acceptor_span(prob)
+        st = d2.steadiness(hist[:, 0], hist[:, 1], d_cj, x_end=arrival)
         rows.append({
             "variant": name, "steady_detonation": st.steady,
             "burned_fraction": d2.burned_fraction(last, acceptor),
