@@ -1,13 +1,27 @@
-"""Throughput benchmark: particle-updates per second on a 2D detonation problem.
+"""Throughput benchmark: particle-updates per second on 2D detonation problems, with a profile.
 
 One update = one particle advanced one full step (both predictor-corrector stages, EOS, burn,
-ghost refresh and neighbour upkeep included).  The problem is a square block of the problem-1
-HE (>= 200 000 particles by default) lit by a point detonator in one corner, rigid walls on the
-two sides through the corner and free surfaces on the others, so the measured steps include
-burning, shocked and quiet material.  Target: >= 1.0e6 updates/s with 2 threads on a 2-core
-machine.
+ghost refresh, neighbour upkeep and the soundness checks included; no output is written).
 
-    python benchmarks/throughput.py [--side 450] [--steps 40] [--threads 1 2]
+Cases (``--case``):
+
+- ``inert``: a square block of the problem-1 HE (202 500 particles by default) lit by a point
+  detonator in one corner, a rigid wall and a symmetry plane on the two sides through the
+  corner and free surfaces on the others, so the steps include burning (programmed burn),
+  shocked and quiet material;
+- ``reacting``: a TATB-based HE block (``tatb-mk``: MK-R kinetics and the mixture EOS) shocked
+  by a plane-lit HMX booster layer (``hmx-pb``, programmed burn) along its left side, the same
+  202 500 particles; the steps are timed once the shock is in the TATB, so they include
+  shocked, reacting and quiet TATB.
+
+For each thread count it prints the particle-updates/s and the share of each part of the step
+(``detsph.solver.timing.PARTS``; "other" is the stepper's Python glue).  Targets (2-core
+machine, two threads, issue 12): inert >= 5e6 updates/s, reacting >= 2.5e6, two threads >=
+1.8 times one.  Timings on a shared machine drift 1.5-2x between runs: compare the ratios
+measured in one run.
+
+    python benchmarks/throughput.py [--case inert reacting] [--side 450] [--steps 30]
+                                    [--threads 1 2]
 """
 
 from __future__ import annotations
@@ -19,44 +33,94 @@ import numba
 
 from detsph import Simulation
 from detsph.deck import problem_from_dict
+from detsph.solver.timing import PARTS, StageClock
+
+#: booster thickness of the reacting case (mm); the domain is 45 mm square
+BOOSTER_MM = 2.0
 
 
-def deck(side: int) -> dict:
-    return {
-        "problem": {"name": "throughput"},
+def deck(side: int, case: str = "inert") -> dict:
+    """The benchmark deck: ``side`` particles along each side of a 45 mm square."""
+    base = {
+        "problem": {"name": f"throughput_{case}"},
         "time": {"end": "100 us"},
         "resolution": {"n": side},
         "domain": {"x": ["0 mm", "45 mm"], "y": ["0 mm", "45 mm"]},
         "boundary": {"left": "wall", "bottom": "symmetry", "right": "free", "top": "free"},
         "sph": {"alpha": 1.0, "beta": 1.0, "h_factor": 1.33},
-        "materials": {"he": {"from": "he-p1"}},
-        "regions": [{"material": "he"}],
-        "detonators": [{"type": "point", "point": ["0 mm", "0 mm"], "time": "0 us"}],
     }
+    if case == "inert":
+        return base | {
+            "materials": {"he": {"from": "he-p1"}},
+            "regions": [{"material": "he"}],
+            "detonators": [{"type": "point", "point": ["0 mm", "0 mm"], "time": "0 us"}],
+        }
+    if case == "reacting":
+        base["boundary"]["left"] = "free"
+        base["sph"] |= {"beta": 8.0, "energy": "pdv"}  # the settings of problem 3
+        return base | {
+            "materials": {"booster": {"from": "hmx-pb"}, "sample": {"from": "tatb-mk"}},
+            "regions": [
+                {"material": "booster", "x": ["0 mm", f"{BOOSTER_MM} mm"]},
+                {"material": "sample", "x": [f"{BOOSTER_MM} mm", "45 mm"]},
+            ],
+            "detonators": [{"type": "plane", "point": ["0 mm", "0 mm"], "normal": [1.0, 0.0],
+                            "time": "0 us"}],
+        }
+    raise ValueError(f"unknown case {case!r}")
 
 
-def measure(side: int, steps: int, warmup: int) -> tuple[int, float]:
-    sim = Simulation(problem_from_dict(deck(side)))
-    for _ in range(warmup):  # compile and start the detonation
+def _shocked_tatb(sim: Simulation) -> int:
+    """Number of sample (TATB) particles the shock has reached."""
+    p = sim.particles
+    sample = sim.material_names.index("sample")
+    return int(((p.material == sample) & (p.p > 1.0)).sum())
+
+
+def measure(side: int, steps: int, warmup: int, case: str):
+    """(particles, updates/s, {part: seconds}, wall seconds) of ``steps`` steps after the
+    warm-up (compilation; for ``reacting`` also until the shock is in the TATB)."""
+    sim = Simulation(problem_from_dict(deck(side, case)))
+    for _ in range(warmup):
         sim.advance(sim.problem.time.end)
+    if case == "reacting":
+        while _shocked_tatb(sim) < 2 * side:  # at least two lattice columns shocked
+            sim.advance(sim.problem.time.end)
+    clock = StageClock()
+    sim.stepper.state.clock = clock
     t0 = time.perf_counter()
     for _ in range(steps):
         sim.advance(sim.problem.time.end)
     wall = time.perf_counter() - t0
-    return sim.particles.n, sim.particles.n * steps / wall
+    return sim.particles.n, sim.particles.n * steps / wall, dict(clock.totals), wall
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--case", nargs="+", choices=("inert", "reacting"),
+                    default=["inert", "reacting"])
     ap.add_argument("--side", type=int, default=450, help="particles along each side")
-    ap.add_argument("--steps", type=int, default=40)
-    ap.add_argument("--warmup", type=int, default=60)
+    ap.add_argument("--steps", type=int, default=30)
+    ap.add_argument("--warmup", type=int, default=20)
     ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
+    ap.add_argument("--no-profile", action="store_true", help="print the rates only")
     a = ap.parse_args()
-    for nt in a.threads:
-        numba.set_num_threads(min(nt, numba.config.NUMBA_NUM_THREADS))
-        n, ups = measure(a.side, a.steps, a.warmup)
-        print(f"threads {nt}: {n} particles, {ups:.3e} particle-updates/s")
+    for case in a.case:
+        rate = {}
+        for nt in a.threads:
+            numba.set_num_threads(min(nt, numba.config.NUMBA_NUM_THREADS))
+            n, ups, parts, wall = measure(a.side, a.steps, a.warmup, case)
+            rate[nt] = ups
+            print(f"{case} threads {nt}: {n} particles, {ups:.3e} particle-updates/s")
+            if not a.no_profile:
+                other = wall - sum(parts.values())
+                for k, v in (*parts.items(), ("other", other)):
+                    if v > 0:
+                        print(f"    {k:<11} {100 * v / wall:5.1f} %  {PARTS.get(k, 'glue')}")
+        if 1 in rate and len(rate) > 1:
+            for nt in sorted(rate):
+                if nt != 1:
+                    print(f"{case}: {nt} threads / 1 thread = {rate[nt] / rate[1]:.2f}")
 
 
 if __name__ == "__main__":

@@ -13,14 +13,14 @@ Each side of the domain is one of
 A ghost is a map (src, sign, offset): x_g = sign * x_src + offset (per component) and
 v_g = sign * v_src.  Ghosts are generated in two passes (x sides, then y sides from the real
 particles and the x ghosts) so that corners get their images too.  The map is fixed between
-neighbour-list rebuilds; ``refresh`` copies the sources' current state into the ghosts.
+neighbour-list rebuilds; the hydro's record (``hydro.classic.pack``) copies the sources' current
+state into the ghosts at every rate evaluation.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .jit import njit, prange
 from .problem import Boundaries, Domain
 
 
@@ -74,18 +74,3 @@ class GhostMap:
         sign_g = np.concatenate([g[1] for g in ghosts])
         off_g = np.concatenate([g[2] for g in ghosts])
         return src_g, sign_g, off_g
-
-
-@njit(parallel=True)
-def refresh(n, src, sign, off, x, v, scalars):
-    """Fill ghosts n..n+G-1 from their sources: positions, velocities and each scalar row."""
-    g = src.shape[0]
-    ns = scalars.shape[0]
-    for k in prange(g):
-        s = src[k]
-        j = n + k
-        for a in range(2):
-            x[j, a] = sign[k, a] * x[s, a] + off[k, a]
-            v[j, a] = sign[k, a] * v[s, a]
-        for q in range(ns):
-            scalars[q, j] = scalars[q, s]

@@ -39,7 +39,7 @@ from .plots import LENGTH_SCALE, field_map, field_movie
 from .solver.simulation import RunInterrupted, Simulation
 from .workflows.calibrate import calibrate_mk, format_result
 from .workflows.executor import Executor, stderr_log
-from .workflows.registry import STUDIES
+from .workflows.registry import PROBLEMS_2D, STUDIES
 from .workflows.verify import run_verify
 
 
@@ -72,7 +72,11 @@ def _executor(a) -> Executor:
 def cmd_study(a) -> int:
     if a.problem not in STUDIES:
         raise DeckError(f"no study for '{a.problem}'; available: {', '.join(STUDIES)}")
-    rows = STUDIES[a.problem](Path(a.out), a.set, progress=not a.quiet, executor=_executor(a))
+    extra = {"variants": a.variants} if a.variants else {}
+    if a.variants and a.problem not in PROBLEMS_2D:
+        raise DeckError(f"--variants is for the 2D studies ({', '.join(PROBLEMS_2D)})")
+    rows = STUDIES[a.problem](Path(a.out), a.set, progress=not a.quiet, executor=_executor(a),
+                              **extra)
     keys = {"p1": ("n", "t", "front_half_err", "front_075_err", "peak_ratio", "plateau_err",
                    "p_surface_err", "l1_p", "l1_order", "wall_s"),
             "p2": ("kinetics", "U_kms", "P_GPa", "xstar_mm", "tstar_us", "xstar_speed_mm",
@@ -203,6 +207,9 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--out", required=True)
     s.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     s.add_argument("--quiet", action="store_true")
+    s.add_argument("--variants", nargs="+", metavar="NAME",
+                   help="the variants to run (2D studies; default: the study's own set, e.g. "
+                        "p3 runs run1 run2, and --variants run1 run2 run3 adds run 3)")
     _parallel_options(s)
     s.set_defaults(func=cmd_study)
     v = sub.add_parser("verify", help="run the verification suite and write its report")

@@ -9,7 +9,9 @@ R = r / h:
 
 and grad_i W_ik = W'(r) (r_i - r_k) / |r_i - r_k|.  ``w_cubic`` and ``dw_cubic`` give W and
 dW/dr; with a per-particle h the pair uses the symmetrised kernel
-W_ik = (W(r, h_i) + W(r, h_k)) / 2 (``dw_sym``).
+W_ik = (W(r, h_i) + W(r, h_k)) / 2 (``dw_sym``).  The pair loop uses ``dw_sym_inv``, the same
+derivative from the inverse smoothing lengths 1/h (kept per particle, so a pair needs no
+division for its kernel).
 """
 
 from __future__ import annotations
@@ -63,3 +65,24 @@ def w_sym(r: float, hi: float, hj: float) -> float:
     if hi == hj:
         return w_cubic(r, hi)
     return 0.5 * (w_cubic(r, hi) + w_cubic(r, hj))
+
+
+@njit(inline="always")
+def dw_cubic_inv(r: float, hinv: float) -> float:
+    """dW/dr of the 2D cubic B-spline from 1/h (``dw_cubic`` up to round-off)."""
+    q = r * hinv
+    s = _SIGMA2D * hinv * hinv * hinv
+    if q < 1.0:
+        return s * (-3.0 * q + 2.25 * q * q)
+    if q < 2.0:
+        t = 2.0 - q
+        return -s * 0.75 * t * t
+    return 0.0
+
+
+@njit(inline="always")
+def dw_sym_inv(r: float, hinv_i: float, hinv_j: float) -> float:
+    """``dw_sym`` from the inverse smoothing lengths."""
+    if hinv_i == hinv_j:
+        return dw_cubic_inv(r, hinv_i)
+    return 0.5 * (dw_cubic_inv(r, hinv_i) + dw_cubic_inv(r, hinv_j))

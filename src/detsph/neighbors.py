@@ -5,9 +5,19 @@ particles have moved, or their h has grown, by more than the skin allows
 (``needs_rebuild``: 2 max|dx| + 2 max(dh) >= skin).  Only real particles (the first n) get a
 list; their neighbours may be ghosts (indices >= n).  ``brute_force`` is the O(N^2) reference the
 tests compare against.
+
+The solver uses the **half list** (``half=True``): i lists only j > i (every ghost, and the real
+particles after it), so each real pair appears once and the pair loop evaluates it once and adds
+it to both particles (``hydro.classic``).  To do that in parallel without races, ``strips`` cuts
+the index range into consecutive strips such that every pair of strip s has its j in strip s or
+s + 1: all even strips can then run at once (strip s writes to s and s + 1 only), then all odd
+ones.  The cut depends on the list and n only, never on the thread count, so the summation
+order, and hence every result bit, is the same with any number of threads.  Indices are 32-bit.
 """
 
 from __future__ import annotations
+
+from typing import NamedTuple
 
 import numpy as np
 
@@ -37,8 +47,9 @@ def bin_particles(x, lo_x, lo_y, cell, ncx, ncy):
 
 
 @njit(parallel=True)
-def _scan(n, x, h, skin, order, start, lo_x, lo_y, cell, ncx, ncy, offsets, nbr, fill):
-    """Count (fill=False) or write (fill=True) the neighbours of each real particle."""
+def _scan(n, x, h, skin, order, start, lo_x, lo_y, cell, ncx, ncy, offsets, nbr, fill, half):
+    """Count (fill=False) or write (fill=True) the neighbours of each real particle (only
+    those with a larger index with ``half``)."""
     for i in prange(n):
         xi, yi, hi = x[i, 0], x[i, 1], h[i]
         cx = min(max(int((xi - lo_x) / cell), 0), ncx - 1)
@@ -49,7 +60,7 @@ def _scan(n, x, h, skin, order, start, lo_x, lo_y, cell, ncx, ncy, offsets, nbr,
                 c = ax * ncy + ay
                 for q in range(start[c], start[c + 1]):
                     j = order[q]
-                    if j == i:
+                    if j == i or (half and j < i):
                         continue
                     dx = xi - x[j, 0]
                     dy = yi - x[j, 1]
@@ -62,10 +73,11 @@ def _scan(n, x, h, skin, order, start, lo_x, lo_y, cell, ncx, ncy, offsets, nbr,
             offsets[i + 1] = k
 
 
-def build(x: np.ndarray, h: np.ndarray, n: int, skin: float):
+def build(x: np.ndarray, h: np.ndarray, n: int, skin: float, half: bool = False):
     """CSR Verlet list of the first n particles among all of ``x`` (real then ghosts).
 
-    Returns (offsets, nbr): the neighbours of i are nbr[offsets[i]:offsets[i+1]].
+    Returns (offsets, nbr): the neighbours of i are nbr[offsets[i]:offsets[i+1]] (int32);
+    with ``half`` only those j > i (module docstring).
     """
     cell = SUPPORT * float(h.max()) + skin
     lo = x.min(axis=0) - 1e-9 * cell
@@ -73,13 +85,177 @@ def build(x: np.ndarray, h: np.ndarray, n: int, skin: float):
     ncx = max(int(span[0] / cell) + 1, 1)
     ncy = max(int(span[1] / cell) + 1, 1)
     order, start = bin_particles(x, lo[0], lo[1], cell, ncx, ncy)
+    if x.shape[0] >= 2**31:
+        raise ValueError("more than 2^31 particles: the neighbour indices are 32-bit")
     offsets = np.zeros(n + 1, np.int64)
-    dummy = np.empty(0, np.int64)
-    _scan(n, x, h, skin, order, start, lo[0], lo[1], cell, ncx, ncy, offsets, dummy, False)
+    dummy = np.empty(0, np.int32)
+    _scan(n, x, h, skin, order, start, lo[0], lo[1], cell, ncx, ncy, offsets, dummy, False,
+          half)
     offsets = np.cumsum(offsets)
-    nbr = np.empty(offsets[-1], np.int64)
-    _scan(n, x, h, skin, order, start, lo[0], lo[1], cell, ncx, ncy, offsets, nbr, True)
+    nbr = np.empty(offsets[-1], np.int32)
+    _scan(n, x, h, skin, order, start, lo[0], lo[1], cell, ncx, ncy, offsets, nbr, True, half)
     return offsets, nbr
+
+
+class Grid(NamedTuple):
+    """The cell grid of a neighbour search: cells of side ``cell`` >= the interaction range,
+    ``ncx`` x ``ncy`` of them from (lo_x, lo_y); cell id cx * ncy + cy (x-major)."""
+
+    lo_x: float
+    lo_y: float
+    cell: float
+    ncx: int
+    ncy: int
+
+
+@njit(parallel=True)
+def _bounds(x, h):
+    """(min x, min y, max x, max y, max h) in one pass (NumPy's x.min(axis=0) on an (N, 2)
+    array takes the slow path: 20 times longer)."""
+    x0 = np.inf
+    y0 = np.inf
+    x1 = -np.inf
+    y1 = -np.inf
+    hm = -np.inf
+    for i in prange(x.shape[0]):
+        x0 = min(x0, x[i, 0])
+        y0 = min(y0, x[i, 1])
+        x1 = max(x1, x[i, 0])
+        y1 = max(y1, x[i, 1])
+        hm = max(hm, h[i])
+    return x0, y0, x1, y1, hm
+
+
+def grid(x: np.ndarray, h: np.ndarray, skin: float) -> Grid:
+    """The grid covering all of ``x`` (real and ghosts) for the range 2 max(h) + skin."""
+    x0, y0, x1, y1, hm = _bounds(x, h)
+    cell = SUPPORT * hm + skin
+    lo_x, lo_y = x0 - 1e-9 * cell, y0 - 1e-9 * cell
+    return Grid(lo_x, lo_y, cell, max(int((x1 - lo_x) / cell) + 1, 1),
+                max(int((y1 - lo_y) / cell) + 1, 1))
+
+
+def cell_order(x: np.ndarray, g: Grid) -> np.ndarray:
+    """The permutation that sorts the particles of ``x`` by cell id of ``g`` (stable)."""
+    order, _ = bin_particles(x, g.lo_x, g.lo_y, g.cell, g.ncx, g.ncy)
+    return order
+
+
+@njit(parallel=True)
+def _scan_half(n, x, h, skin, rorder, rstart, gorder, gstart, lo_x, lo_y, cell, ncx, ncy,
+               ordered, cap, slab, count):
+    """The half list of each real particle into its row of ``slab`` (up to ``cap``; the true
+    count goes to ``count``).  Real candidates come from the real particles' bins, only
+    j > i; with ``ordered`` (the reals sorted by cell id of this grid) the cells before i's
+    hold only j < i and are skipped.  Ghosts (all j > i) come from their own bins."""
+    for i in prange(n):
+        xi, yi, hi = x[i, 0], x[i, 1], h[i]
+        cx = min(max(int((xi - lo_x) / cell), 0), ncx - 1)
+        cy = min(max(int((yi - lo_y) / cell), 0), ncy - 1)
+        k = 0
+        for ax in range(max(cx - 1, 0), min(cx + 2, ncx)):
+            for ay in range(max(cy - 1, 0), min(cy + 2, ncy)):
+                c = ax * ncy + ay
+                if not (ordered and (ax < cx or (ax == cx and ay < cy))):
+                    for q in range(rstart[c], rstart[c + 1]):
+                        j = rorder[q]
+                        if j <= i:
+                            continue
+                        dx = xi - x[j, 0]
+                        dy = yi - x[j, 1]
+                        rc = SUPPORT * max(hi, h[j]) + skin
+                        if dx * dx + dy * dy < rc * rc:
+                            if k < cap:
+                                slab[i, k] = j
+                            k += 1
+                for q in range(gstart[c], gstart[c + 1]):
+                    j = n + gorder[q]
+                    dx = xi - x[j, 0]
+                    dy = yi - x[j, 1]
+                    rc = SUPPORT * max(hi, h[j]) + skin
+                    if dx * dx + dy * dy < rc * rc:
+                        if k < cap:
+                            slab[i, k] = j
+                        k += 1
+        count[i] = k
+
+
+@njit(parallel=True)
+def _compact(n, slab, offsets, nbr):
+    for i in prange(n):
+        o = offsets[i]
+        for k in range(offsets[i + 1] - o):
+            nbr[o + k] = slab[i, k]
+
+
+def build_half(x: np.ndarray, h: np.ndarray, n: int, skin: float, g: Grid,
+               ordered: bool = False, cap: int = 32):
+    """The half list (j > i) of the first n particles among all of ``x`` (real then ghosts),
+    in one pass into rows of ``cap`` (a second pass with the needed width if a row
+    overflows).  ``ordered``: the first n particles are sorted by cell id of ``g``
+    (``cell_order``), which lets the scan skip the cells behind each particle.
+
+    Returns (offsets, nbr, width): CSR as ``build``, and the widest row (the next call's cap).
+    """
+    if x.shape[0] >= 2**31:
+        raise ValueError("more than 2^31 particles: the neighbour indices are 32-bit")
+    rorder, rstart = bin_particles(x[:n], g.lo_x, g.lo_y, g.cell, g.ncx, g.ncy)
+    gorder, gstart = bin_particles(x[n:], g.lo_x, g.lo_y, g.cell, g.ncx, g.ncy)
+    count = np.empty(n, np.int64)
+    for _ in range(2):
+        slab = np.empty((n, cap), np.int32)
+        _scan_half(n, x, h, skin, rorder, rstart, gorder, gstart, g.lo_x, g.lo_y, g.cell,
+                   g.ncx, g.ncy, ordered, cap, slab, count)
+        width = int(count.max()) if n else 0
+        if width <= cap:
+            break
+        cap = width
+    offsets = np.zeros(n + 1, np.int64)
+    np.cumsum(count, out=offsets[1:])
+    nbr = np.empty(offsets[-1], np.int32)
+    _compact(n, slab, offsets, nbr)
+    return offsets, nbr, width
+
+
+#: the smallest strip of the pair-loop colouring (more strips than threads balance the load)
+STRIP_MIN = 512
+
+
+@njit(parallel=True)
+def _far(n, offsets, nbr, far):
+    """The largest real neighbour index of each particle (itself if none is larger)."""
+    for i in prange(n):
+        f = -1
+        for q in range(offsets[i], offsets[i + 1]):
+            j = nbr[q]
+            if j < n and j > f:
+                f = j
+        far[i] = max(f, i)
+
+
+@njit
+def _cut(n, far, size):
+    b = [0, min(size, n)]
+    while b[-1] < n:
+        s = len(b) - 2  # strip s = [b[s], b[s+1]) is complete; choose b[s+2]
+        reach = 0
+        for i in range(b[s], b[s + 1]):
+            reach = max(reach, far[i])
+        b.append(min(n, max(b[-1] + size, reach + 1)))
+    out = np.empty(len(b), np.int64)
+    for k in range(len(b)):
+        out[k] = b[k]
+    return out
+
+
+def strips(offsets: np.ndarray, nbr: np.ndarray, n: int) -> np.ndarray:
+    """Strip boundaries b (b[0] = 0, b[-1] = n) of a half list: every real neighbour j of an
+    i in [b[s], b[s+1]) lies below b[s+2], so strips of one parity never write to the same
+    particle (module docstring).  The size target depends on n only."""
+    size = max(STRIP_MIN, n // 64)
+    far = np.empty(n, np.int64)
+    _far(n, offsets, nbr, far)
+    return _cut(n, far, size)
 
 
 @njit(parallel=True)
@@ -101,14 +277,13 @@ def needs_rebuild(x, x_built, h, h_built, skin: float) -> bool:
     return 2.0 * d + 2.0 * dh >= skin
 
 
-def spatial_order(x: np.ndarray, cell: float) -> np.ndarray:
-    """A permutation that sorts particles by cell (x-major), for memory locality."""
-    lo = x.min(axis=0)
-    span = x.max(axis=0) - lo
-    ncy = max(int(span[1] / cell) + 1, 1)
-    ncx = max(int(span[0] / cell) + 1, 1)
-    order, _ = bin_particles(x, lo[0], lo[1], cell, ncx, ncy)
-    return order
+def full_sets(offsets: np.ndarray, nbr: np.ndarray, n: int, i: int) -> set[int]:
+    """All neighbours of particle i (indices into real + ghost) from a half list: those it
+    lists, and the real particles that list it."""
+    own = set(nbr[offsets[i]:offsets[i + 1]].tolist())
+    listed_by = np.nonzero(nbr[:offsets[i]] == i)[0]
+    owners = np.searchsorted(offsets, listed_by, side="right") - 1
+    return own | set(owners.tolist())
 
 
 def brute_force(x: np.ndarray, h: np.ndarray, n: int, skin: float) -> list[set[int]]:

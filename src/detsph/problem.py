@@ -116,7 +116,7 @@ class SPHSpec:
     variable_h: bool = False
     h_max: float = 3.0
     eta2: float = 0.01
-    skin: float = 0.3
+    skin: float = 0.6
     continuity: str = "paper"
     initial_density: str = "deck"
     energy: str = "paper"

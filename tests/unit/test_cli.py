@@ -21,6 +21,9 @@ def test_run_writes_the_output_contract(tmp_path):
     man = json.loads((out / "manifest.json").read_text())
     assert man["status"] == "finished" and man["particles"] == 600 and man["steps"] > 0
     assert man["particle_updates_per_s"] > 0 and abs(man["energy_error"]) < 0.005
+    # the whole process's peak memory, per particle too (Python and the kernels included)
+    assert man["peak_rss_bytes"] > 10e6
+    assert man["peak_rss_bytes_per_particle"] == man["peak_rss_bytes"] / 600
     deck = tomllib.loads((out / "deck.toml").read_text())
     assert deck["resolution"]["n"] == 150
     assert deck["materials"]["he"]["eos"]["gamma"] == 2.963158  # shipped set written in full
@@ -60,3 +63,12 @@ def test_study_jobs_failure_names_the_variant(tmp_path):
     assert "(1 of 2, 2 processes x " in r.stderr or "(2 of 2, 2 processes x " in r.stderr
     r = _cli("study", "p5", "--out", str(tmp_path), "--jobs", "0")
     assert r.returncode == 2 and "must be at least 1" in r.stderr
+
+
+def test_study_variants_are_checked(tmp_path):
+    """--variants names the study's own variants (p3 run 3 is one, not run by default)."""
+    r = _cli("study", "p3", "--out", str(tmp_path), "--variants", "run9", "--quiet")
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert "run9" in r.stderr and "run3" in r.stderr
+    r = _cli("study", "p1", "--out", str(tmp_path), "--variants", "run1", "--quiet")
+    assert r.returncode == 2 and "2D studies" in r.stderr

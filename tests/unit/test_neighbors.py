@@ -98,3 +98,40 @@ def test_rebuild_criterion_is_conservative():
     ref = neighbors.brute_force(x, h, n, 0.0)
     for i in range(n):
         assert ref[i] <= set(nbr[offsets[i]:offsets[i + 1]].tolist())
+
+
+@pytest.mark.parametrize("variable", [False, True])
+def test_half_list_single_pass_matches_two_pass(variable):
+    """build_half (one pass into rows, cells behind skipped when sorted) lists exactly the
+    pairs of the two-pass search restricted to j > i, in the same order once sorted."""
+    rng = np.random.default_rng(13)
+    n = 900
+    x = rng.random((n, 2))
+    h = np.full(n, 0.03) if not variable else 0.02 + 0.03 * rng.random(n)
+    skin = 0.01
+    gm = GhostMap(Domain(x=(0.0, 1.0), y=(0.0, 1.0), dx=0.02),
+                  Boundaries(left="wall", right="free", bottom="symmetry", top="periodic"))
+
+    def with_ghosts(x):
+        src, sign, off = gm.generate(x, 2 * h.max() + skin)
+        return np.concatenate([x, sign * x[src] + off]), np.concatenate([h, h[src]])
+
+    xa, ha = with_ghosts(x)
+    g = neighbors.grid(xa, ha, skin)
+    ref_o, ref_n = neighbors.build(xa, ha, n, skin, half=True)
+    for cap in (2, 64):  # 2: every row overflows and is searched again
+        o, nb, width = neighbors.build_half(xa, ha, n, skin, g, ordered=False, cap=cap)
+        assert width == np.diff(ref_o).max()
+        for i in range(n):
+            assert set(nb[o[i]:o[i + 1]].tolist()) == set(ref_n[ref_o[i]:ref_o[i + 1]].tolist())
+    # sorted by cell of the same grid: the cells behind are skipped, the list is the same
+    order = neighbors.cell_order(x, g)
+    x, h = x[order], h[order]
+    xa, ha = with_ghosts(x)
+    assert neighbors.grid(xa, ha, skin) == g
+    o1, n1, _ = neighbors.build_half(xa, ha, n, skin, g, ordered=True)
+    o2, n2, _ = neighbors.build_half(xa, ha, n, skin, g, ordered=False)
+    assert np.array_equal(o1, o2) and np.array_equal(n1, n2)
+    ref_o, ref_n = neighbors.build(xa, ha, n, skin, half=True)
+    for i in range(n):
+        assert set(n1[o1[i]:o1[i + 1]].tolist()) == set(ref_n[ref_o[i]:ref_o[i + 1]].tolist())

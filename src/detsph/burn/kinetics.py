@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from ..eos import mixture
 from ..jit import njit, prange
 from . import ignition_growth, mk
@@ -54,8 +56,10 @@ def react(n, t, dt, mat, bkind, bpar, q, kind, par, pmin, rho, e, W, aux, p, c, 
     particle's resolution length (SPH h, the grid's cell), for the MK-R memory window.
 
     Returns (chemical energy released, failed mixture solves, sub-steps taken).
-    ``rate_out[i]`` gets |dW/dt| at the end (for the burn time-step limiter)."""
-    released = 0.0
+    ``rate_out[i]`` gets |dW/dt| at the end (for the burn time-step limiter).  The released
+    energy is summed per particle, then over particles in index order, so it does not depend
+    on the thread count."""
+    dq = np.zeros(n)
     fails = 0
     subs = 0
     t1 = t + dt
@@ -74,6 +78,7 @@ def react(n, t, dt, mat, bkind, bpar, q, kind, par, pmin, rho, e, W, aux, p, c, 
         ts = t1 - t_shock[i] if math.isfinite(t_shock[i]) else -1.0
         left = dt
         r = 0.0
+        rel = 0.0
         for _ in range(100000):
             if left <= 0.0 or W[i] <= 0.0:
                 break
@@ -89,7 +94,7 @@ def react(n, t, dt, mat, bkind, bpar, q, kind, par, pmin, rho, e, W, aux, p, c, 
                 dW -= W[i]
                 W[i] = 0.0
             e[i] -= q[k] * dW
-            released -= mass[i] * q[k] * dW
+            rel -= mass[i] * q[k] * dW
             pi, ci, phi, er, ok = mixture.solve(par[k], pmin[k], rho[i], e[i], W[i],
                                                 aux[i, 0], aux[i, 1])
             p[i], c[i], aux[i, 0], aux[i, 1] = pi, ci, phi, er
@@ -98,4 +103,14 @@ def react(n, t, dt, mat, bkind, bpar, q, kind, par, pmin, rho, e, W, aux, p, c, 
             left -= h
             subs += 1
         rate_out[i] = -r
-    return released, fails, subs
+        dq[i] = rel
+    return _ordered_sum(dq), fails, subs
+
+
+@njit
+def _ordered_sum(a):
+    """Sum in index order (serial: the same bits with any number of threads)."""
+    s = 0.0
+    for i in range(a.shape[0]):
+        s += a[i]
+    return s

@@ -9,7 +9,8 @@ order of the parameter vector), ``check(params)`` and pure @njit scalar function
 fixed rho, ``energy_at_temperature(rho, T, par)``.  The solver stores one EOS kind and one
 parameter vector per material; ``state`` dispatches on the kind and applies the material's
 tension floor, ``temperature_of`` and ``energy_of`` dispatch the temperature functions, and
-``update_state`` is the parallel driver over particles.
+``pressure_temperature`` gives both for the mixture solve, and ``update_state`` is the
+parallel driver over particles.
 
 Modules: polytropic (gamma), mg_tait (the paper's Mie-Gruneisen on a Tait cold curve),
 mg_usup (Mie-Gruneisen on a linear Us-up Hugoniot), jwl (JWL with constant Cv).
@@ -57,6 +58,23 @@ def state(kind: int, par, pmin: float, rho: float, e: float):
     if p < pmin:
         p = pmin
     return p, c
+
+
+@njit(inline="always")
+def pressure_temperature(kind: int, par, rho: float, e: float):
+    """(P without the tension floor, T) of one phase, in one inlined body so that the terms
+    the two share (JWL's exponentials, the cold curves) are computed once: the mixture
+    solve's residual needs no sound speed.  The same expressions as ``state`` and
+    ``temperature_of``, so the same bits."""
+    if kind == POLYTROPIC:
+        return polytropic.pressure(rho, e, par), np.nan
+    elif kind == MG_TAIT:
+        return mg_tait.pressure(rho, e, par), mg_tait.temperature(rho, e, par)
+    elif kind == MG_USUP:
+        return mg_usup.pressure(rho, e, par), mg_usup.temperature(rho, e, par)
+    elif kind == JWL:
+        return jwl.pressure(rho, e, par), jwl.temperature(rho, e, par)
+    return np.nan, np.nan
 
 
 @njit

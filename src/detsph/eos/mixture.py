@@ -30,7 +30,7 @@ from __future__ import annotations
 import math
 
 from ..jit import njit
-from .dispatch import NPAR, state, temperature_of
+from .dispatch import NPAR, pressure_temperature, state
 
 NPAR_MIX = 2 + 2 * NPAR
 #: layout of the parameter vector: the two phases' EOS kinds, then their vectors
@@ -52,16 +52,24 @@ def _phases(par):
 
 @njit
 def _residual(par, rho, e, W, phi, er):
-    """(P_r - P_p)/_PS, (T_r - T_p)/_TS, P_r, c_r, P_p, c_p at a trial split."""
+    """(P_r - P_p)/_PS, (T_r - T_p)/_TS, P_r, P_p at a trial split (no sound speeds: the
+    Newton iteration does not need them, ``_speeds`` gives them at the solution)."""
     k_r, pr_, k_p, pp_ = _phases(par)
     rho_r = W * rho / phi
     rho_p = (1.0 - W) * rho / (1.0 - phi)
     ep = (e - W * er) / (1.0 - W)
-    p_r, c_r = state(k_r, pr_, -1e30, rho_r, er)
-    p_p, c_p = state(k_p, pp_, -1e30, rho_p, ep)
-    t_r = temperature_of(k_r, pr_, rho_r, er)
-    t_p = temperature_of(k_p, pp_, rho_p, ep)
-    return (p_r - p_p) / _PS, (t_r - t_p) / _TS, p_r, c_r, p_p, c_p
+    p_r, t_r = pressure_temperature(k_r, pr_, rho_r, er)
+    p_p, t_p = pressure_temperature(k_p, pp_, rho_p, ep)
+    return (p_r - p_p) / _PS, (t_r - t_p) / _TS, p_r, p_p
+
+
+@njit
+def _speeds(par, rho, e, W, phi, er):
+    """The phases' sound speeds (c_r, c_p) at a split."""
+    k_r, pr_, k_p, pp_ = _phases(par)
+    _, c_r = state(k_r, pr_, -1e30, W * rho / phi, er)
+    _, c_p = state(k_p, pp_, -1e30, (1.0 - W) * rho / (1.0 - phi), (e - W * er) / (1.0 - W))
+    return c_r, c_p
 
 
 @njit
@@ -88,7 +96,7 @@ def solve(par, pmin, rho, e, W, phi0, er0):
     if phi0 >= 1.0:
         phi = 1.0 - 0.5 * (1.0 - W)  # coming from pure reactant
     ok = False
-    f1, f2, p_r, c_r, _, c_p = _residual(par, rho, e, W, phi, er)
+    f1, f2, p_r, _ = _residual(par, rho, e, W, phi, er)
     norm = math.hypot(f1, f2)
     for _ in range(_MAXIT):
         if not math.isfinite(norm):
@@ -99,8 +107,8 @@ def solve(par, pmin, rho, e, W, phi0, er0):
         # finite-difference Jacobian in (phi, er)
         dphi = 1e-7 * min(phi, 1.0 - phi)
         der = 1e-7 * (1.0 + abs(er))
-        a1, a2, _, _, _, _ = _residual(par, rho, e, W, phi + dphi, er)
-        b1, b2, _, _, _, _ = _residual(par, rho, e, W, phi, er + der)
+        a1, a2, _, _ = _residual(par, rho, e, W, phi + dphi, er)
+        b1, b2, _, _ = _residual(par, rho, e, W, phi, er + der)
         j11 = (a1 - f1) / dphi
         j21 = (a2 - f2) / dphi
         j12 = (b1 - f1) / der
@@ -120,27 +128,30 @@ def solve(par, pmin, rho, e, W, phi0, er0):
         for _half in range(30):
             nphi = phi + lam * sphi
             ner = er + lam * ser
-            g1, g2, q_r, qc_r, _, qc_p = _residual(par, rho, e, W, nphi, ner)
+            g1, g2, q_r, _ = _residual(par, rho, e, W, nphi, ner)
             gn = math.hypot(g1, g2)
             if math.isfinite(gn) and gn < norm:
                 phi, er, f1, f2, norm = nphi, ner, g1, g2, gn
-                p_r, c_r, c_p = q_r, qc_r, qc_p
+                p_r = q_r
                 moved = True
                 break
             lam *= 0.5
         if not moved:
             ok = abs(f1) < 1e-6 * (1.0 + abs(p_r)) and abs(f2) < 1e-5
             break
-    if ok and math.isfinite(p_r) and math.isfinite(c_r) and math.isfinite(c_p):
-        p = max(p_r, pmin)
-        return p, _wood(rho, phi, W, p_r, c_r, c_p), phi, er, True
+    if ok and math.isfinite(p_r):
+        c_r, c_p = _speeds(par, rho, e, W, phi, er)
+        if math.isfinite(c_r) and math.isfinite(c_p):
+            return max(p_r, pmin), _wood(rho, phi, W, p_r, c_r, c_p), phi, er, True
     # fallback: the warm start if it is admissible, else equal specific volumes and energies
     if phi0 > 0.0 and phi0 < 1.0 and math.isfinite(er0):
-        g1, g2, q_r, qc_r, q_p, qc_p = _residual(par, rho, e, W, phi0, er0)
+        g1, g2, q_r, q_p = _residual(par, rho, e, W, phi0, er0)
+        qc_r, qc_p = _speeds(par, rho, e, W, phi0, er0)
         if math.isfinite(q_r) and math.isfinite(q_p):
             p = max(phi0 * q_r + (1.0 - phi0) * q_p, pmin)
             return p, _wood(rho, phi0, W, q_r, qc_r, qc_p), phi0, er0, False
-    g1, g2, q_r, qc_r, q_p, qc_p = _residual(par, rho, e, W, W, e)
+    g1, g2, q_r, q_p = _residual(par, rho, e, W, W, e)
+    qc_r, qc_p = _speeds(par, rho, e, W, W, e)
     p = W * q_r + (1.0 - W) * q_p
     if not math.isfinite(p):
         p = 0.0

@@ -13,75 +13,147 @@ drho_i/dt = rho_i sum_k (m_k/rho_k) (U_i - U_k) . grad_i W_ik, which, unlike (2)
 weight the velocity divergence by the neighbours' density: (2) makes a light particle next to a
 dense material feel the dense side's expansion amplified by rho_k/rho_i, which tears contact
 discontinuities apart (measured on Sod: the first light particle's density runs to zero).
-The loop is a gather (each i writes only its own rates), so it needs no atomics.  It also
-returns the signal speed for the CFL limit: c_i + |U_i| + 1.2 (alpha c_i + beta max_k |mu_ik|)
+Each pair is evaluated once and added to both particles; the neighbour module's strip
+colouring makes that race-free in parallel without atomics (``rates``).  It also returns the
+signal speed for the CFL limit: c_i + |U_i| + 1.2 (alpha c_i + beta max_k |mu_ik|)
 (Monaghan 1992).
+
+What a pair reads of a particle lies in one row of the **record** ``rec`` (real particles, then
+ghosts; columns ``REC_FIELDS``), built once per rate evaluation by ``pack``: one or two cache
+lines per neighbour instead of one per field.
 """
 
 from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from ..jit import njit, prange
-from ..kernels import SUPPORT, dw_sym, w_sym
+from ..kernels import SUPPORT, dw_sym_inv, w_sym
 from .viscosity import monaghan
+
+#: the columns of the pair loop's particle record
+REC_FIELDS = ("x", "y", "vx", "vy", "rho", "p/rho^2", "c", "h", "m", "1/h")
+X, Y, VX, VY, RHO, PRHO2, C, H, M, HINV = range(len(REC_FIELDS))
+#: accumulator columns: density rate, acceleration (x, y), energy rate, max |mu|
+_NACC = 5
+
+
+@njit(inline="always")
+def _row(rec, r, x, y, vx, vy, rho, p, c, h, m):
+    rec[r, X] = x
+    rec[r, Y] = y
+    rec[r, VX] = vx
+    rec[r, VY] = vy
+    rec[r, RHO] = rho
+    rec[r, PRHO2] = p / (rho * rho)
+    rec[r, C] = c
+    rec[r, H] = h
+    rec[r, M] = m
+    rec[r, HINV] = 1.0 / h
 
 
 @njit(parallel=True)
-def rates(n, x, v, rho, prho2, c, h, m, offsets, nbr, alpha, beta, eta2, volume_form,
-          pdv_energy, drho, dv, de, vsig):
-    """Rates of the first n particles from the state of all (real + ghost) particles.
+def pack(n, x, v, rho, p, c, h, m, src, sign, off, rec):
+    """The record of the real particles (rows < n) and of their ghosts (row n + k is the image
+    of particle src[k]: x = sign x_src + off, v = sign v_src, the scalars copied;
+    ``boundaries.GhostMap``)."""
+    for i in prange(n):
+        _row(rec, i, x[i, 0], x[i, 1], v[i, 0], v[i, 1], rho[i], p[i], c[i], h[i], m[i])
+    for k in prange(src.shape[0]):
+        i = src[k]
+        sx, sy = sign[k, 0], sign[k, 1]
+        _row(rec, n + k, sx * x[i, 0] + off[k, 0], sy * x[i, 1] + off[k, 1], sx * v[i, 0],
+             sy * v[i, 1], rho[i], p[i], c[i], h[i], m[i])
+
+
+@njit(inline="always")
+def _pairs_of(i, n, rec, offsets, nbr, alpha, beta, eta2, volume_form, pdv_energy, acc):
+    """The pairs particle i lists (j > i: every pair once), added to both particles; a ghost
+    (j >= n) only acts on i."""
+    xi, yi, vxi, vyi = rec[i, X], rec[i, Y], rec[i, VX], rec[i, VY]
+    rhoi, pri, ci, hi, mi, hii = rec[i, RHO], rec[i, PRHO2], rec[i, C], rec[i, H], rec[i, M], \
+        rec[i, HINV]
+    sr = 0.0
+    ax = 0.0
+    ay = 0.0
+    se = 0.0
+    mui = acc[i, 4]
+    for q in range(offsets[i], offsets[i + 1]):
+        j = nbr[q]
+        dx = xi - rec[j, X]
+        dy = yi - rec[j, Y]
+        r2 = dx * dx + dy * dy
+        hj = rec[j, H]
+        rc = SUPPORT * max(hi, hj)
+        if r2 >= rc * rc or r2 == 0.0:
+            continue
+        rinv = 1.0 / math.sqrt(r2)
+        dw = dw_sym_inv(r2 * rinv, hii, rec[j, HINV]) * rinv
+        gx = dw * dx
+        gy = dw * dy
+        dvx = vxi - rec[j, VX]
+        dvy = vyi - rec[j, VY]
+        vg = dvx * gx + dvy * gy
+        rhoj, prj, mj = rec[j, RHO], rec[j, PRHO2], rec[j, M]
+        qv, mu = monaghan(dvx * dx + dvy * dy, r2, 0.5 * (hi + hj), rhoi, rhoj, ci, rec[j, C],
+                          alpha, beta, eta2)
+        pq = pri + prj + qv
+        sr += mj * vg / rhoj if volume_form else mj * vg
+        ax -= mj * pq * gx
+        ay -= mj * pq * gy
+        se += 0.5 * mj * (2.0 * pri + qv) * vg if pdv_energy else 0.5 * mj * pq * vg
+        mui = max(mui, -mu)
+        if j < n:
+            acc[j, 0] += mi * vg / rhoi if volume_form else mi * vg
+            acc[j, 1] += mi * pq * gx
+            acc[j, 2] += mi * pq * gy
+            acc[j, 3] += 0.5 * mi * (2.0 * prj + qv) * vg if pdv_energy else 0.5 * mi * pq * vg
+            acc[j, 4] = max(acc[j, 4], -mu)
+    acc[i, 0] += sr
+    acc[i, 1] += ax
+    acc[i, 2] += ay
+    acc[i, 3] += se
+    acc[i, 4] = mui
+
+
+@njit(parallel=True)
+def rates(n, rec, offsets, nbr, strips, alpha, beta, eta2, volume_form, pdv_energy, acc,
+          drho, dv, de, vsig):
+    """Rates of the first n particles from the record ``rec`` of all (real + ghost) particles.
+
+    ``offsets, nbr`` is the half list and ``strips`` its colouring (``neighbors``): each
+    pair is evaluated once and added to both particles (the terms are antisymmetric, or
+    symmetric for the density and energy rates), the even strips in parallel, then the odd.
+    The summation order is fixed by the list, not by the thread count.  ``acc`` (n, 5) is
+    scratch.
 
     Energy: eq. (4), 1/2 sum m_k (P_i/rho_i^2 + P_k/rho_k^2 + q_ik) U_ik . grad W, or with
     ``pdv_energy`` 1/2 sum m_k (2 P_i/rho_i^2 + q_ik) U_ik . grad W (Monaghan 1992, ARAA 30,
     eq. 2.25 form): the same total energy (swap i, k in the double sum), but no pdV work on a
     particle whose own pressure is zero."""
     for i in prange(n):
-        xi, yi = x[i, 0], x[i, 1]
-        vxi, vyi = v[i, 0], v[i, 1]
-        rhoi, ci, hi, pri = rho[i], c[i], h[i], prho2[i]
-        sr = 0.0
-        ax = 0.0
-        ay = 0.0
-        se = 0.0
-        mumax = 0.0
-        for q in range(offsets[i], offsets[i + 1]):
-            j = nbr[q]
-            dx = xi - x[j, 0]
-            dy = yi - x[j, 1]
-            r2 = dx * dx + dy * dy
-            hj = h[j]
-            rc = SUPPORT * max(hi, hj)
-            if r2 >= rc * rc or r2 == 0.0:
-                continue
-            r = math.sqrt(r2)
-            dw = dw_sym(r, hi, hj) / r
-            gx = dw * dx
-            gy = dw * dy
-            dvx = vxi - v[j, 0]
-            dvy = vyi - v[j, 1]
-            vg = dvx * gx + dvy * gy
-            qv, mu = monaghan(dvx * dx + dvy * dy, r2, 0.5 * (hi + hj), rhoi, rho[j], ci, c[j],
-                              alpha, beta, eta2)
-            term = m[j] * (pri + prho2[j] + qv)
-            sr += m[j] * vg / rho[j] if volume_form else m[j] * vg
-            ax -= term * gx
-            ay -= term * gy
-            if pdv_energy:
-                se += 0.5 * m[j] * (2.0 * pri + qv) * vg
-            else:
-                se += 0.5 * term * vg
-            if -mu > mumax:
-                mumax = -mu
-        drho[i] = rhoi * sr if volume_form else sr
-        dv[i, 0] = ax
-        dv[i, 1] = ay
-        de[i] = se
-        vsig[i] = ci + math.sqrt(vxi * vxi + vyi * vyi) + 1.2 * (alpha * ci + beta * mumax)
+        for a in range(_NACC):
+            acc[i, a] = 0.0
+    ns = strips.shape[0] - 1
+    for parity in range(2):
+        for k in prange((ns - parity + 1) // 2):
+            s = 2 * k + parity
+            for i in range(strips[s], strips[s + 1]):
+                _pairs_of(i, n, rec, offsets, nbr, alpha, beta, eta2, volume_form, pdv_energy,
+                          acc)
+    for i in prange(n):
+        drho[i] = rec[i, RHO] * acc[i, 0] if volume_form else acc[i, 0]
+        dv[i, 0] = acc[i, 1]
+        dv[i, 1] = acc[i, 2]
+        de[i] = acc[i, 3]
+        vxi, vyi, ci = rec[i, VX], rec[i, VY], rec[i, C]
+        vsig[i] = ci + math.sqrt(vxi * vxi + vyi * vyi) + 1.2 * (alpha * ci + beta * acc[i, 4])
 
 
 @njit(parallel=True)
-def shepard_density(n, x, h, m, rho, offsets, nbr, out):
+def shepard_density(n, rec, offsets, nbr, strips, out):
     """Initial density smoothed across material interfaces (an option beyond the paper):
 
         rho_i = sum_k m_k W_ik / sum_k (m_k / rho_k) W_ik     (self term included)
@@ -91,17 +163,30 @@ def shepard_density(n, x, h, m, rho, offsets, nbr, out):
     the same neighbours); across a density jump it spreads the jump over the kernel, which the
     continuity equation (2) needs: with a sharp jump the light particles next to a dense
     material are pushed out by P_i/rho_i^2 >> P_k/rho_k^2 and their density runs negative.
-    ``rho`` holds the deck densities of all (real + ghost) particles; results go to ``out``."""
+    The record holds the deck densities of all (real + ghost) particles; results go to
+    ``out``.  Half list and strips as in ``rates``."""
+    num = np.zeros(n)
+    den = np.zeros(n)
+    ns = strips.shape[0] - 1
+    for parity in range(2):
+        for k in prange((ns - parity + 1) // 2):
+            s = 2 * k + parity
+            for i in range(strips[s], strips[s + 1]):
+                hi, mi, vi = rec[i, H], rec[i, M], rec[i, M] / rec[i, RHO]
+                w0 = w_sym(0.0, hi, hi)
+                a = mi * w0
+                b = vi * w0
+                for q in range(offsets[i], offsets[i + 1]):
+                    j = nbr[q]
+                    dx = rec[i, X] - rec[j, X]
+                    dy = rec[i, Y] - rec[j, Y]
+                    w = w_sym(math.sqrt(dx * dx + dy * dy), hi, rec[j, H])
+                    a += rec[j, M] * w
+                    b += rec[j, M] / rec[j, RHO] * w
+                    if j < n:
+                        num[j] += mi * w
+                        den[j] += vi * w
+                num[i] += a
+                den[i] += b
     for i in prange(n):
-        hi = h[i]
-        w0 = w_sym(0.0, hi, hi)
-        num = m[i] * w0
-        den = m[i] / rho[i] * w0
-        for q in range(offsets[i], offsets[i + 1]):
-            j = nbr[q]
-            dx = x[i, 0] - x[j, 0]
-            dy = x[i, 1] - x[j, 1]
-            w = w_sym(math.sqrt(dx * dx + dy * dy), hi, h[j])
-            num += m[j] * w
-            den += m[j] / rho[j] * w
-        out[i] = num / den
+        out[i] = num[i] / den[i]

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import contextlib
 import signal
+import sys
 import threading
 import time as wallclock
 from collections.abc import Callable
@@ -84,6 +85,19 @@ class RunResult:
     manifest: dict = field(default_factory=dict)
 
 
+def peak_memory(particles: int) -> dict:
+    """Peak resident memory of this process so far (the whole process: Python, Numba, the
+    compiled kernels and every array), in bytes and per particle; empty where the platform
+    does not report it."""
+    try:
+        import resource
+    except ImportError:  # not on POSIX
+        return {}
+    kib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # KiB on Linux
+    peak = int(kib) * (1 if sys.platform == "darwin" else 1024)
+    return {"peak_rss_bytes": peak, "peak_rss_bytes_per_particle": peak / max(particles, 1)}
+
+
 class Simulation:
     """A problem's particles and stepper; ``run`` drives them to the end time."""
 
@@ -137,7 +151,10 @@ class Simulation:
         self.step_count += 1
         self.t = t_target if abs(t_target - self.t - dt) <= 1e-12 * max(t_target, 1.0) \
             else self.t + dt
+        clock = self.stepper.state.clock
+        t0 = clock.now()
         self._check(dt)
+        clock.lap("checks", t0)
         return dt
 
     # ------------------------------------------------------------------ instability
@@ -310,7 +327,7 @@ class Simulation:
                 "wall_s": self.wall_before + wall,
                 "particle_updates_per_s": ups, "energy_error": self.energy_error(),
                 "chemical_energy_released": self.released, **self.stepper.stats(),
-                "snapshots": self.n_snapshots,
+                "snapshots": self.n_snapshots, **peak_memory(self.particles.n),
             })
             if out is not None:
                 write_manifest(out, man)

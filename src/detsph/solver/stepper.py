@@ -35,13 +35,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import eos, neighbors
-from ..boundaries import GhostMap, refresh
+from ..boundaries import GhostMap
 from ..burn import kinetics, programmed
-from ..hydro.classic import rates, shepard_density
+from ..hydro import classic
 from ..jit import njit, prange
 from ..particles import Particles
 from ..problem import Problem
 from .tables import MaterialTables
+from .timing import NO_CLOCK
 
 #: every limiter a step can report, in the order of the votes
 LIMITERS = ("cfl", "force", "output", "burn")
@@ -114,19 +115,23 @@ def count_bad(n, x, rho, e, e_floor):
 
 # ----------------------------------------------------------------------------- shared state
 class State:
-    """What the stages share: the particles, the packed materials and the EOS closure."""
+    """What the stages share: the particles, the packed materials, the EOS closure and the
+    clock of the profile (``solver.timing``; ``NO_CLOCK`` unless profiling)."""
 
     def __init__(self, problem: Problem, particles: Particles, tables: MaterialTables):
         self.problem, self.p, self.tables = problem, particles, tables
         self.variable_h, self.h_max = problem.sph.variable_h, problem.sph.h_max
         self.eos_fails = 0
+        self.clock = NO_CLOCK
 
     def update(self) -> None:
         """Smoothing length, then p, c from (rho, e, W) by material."""
         p, t = self.p, self.tables
+        t0 = self.clock.now()
         smoothing_length(p.n, p.h, p.h0, p.rho_ref, p.rho, self.variable_h, self.h_max)
         self.eos_fails += eos.update_state(p.n, p.material, t.eos_kind, t.eos_par, t.pmin,
                                            p.rho, p.e, p.W, p.aux, p.p, p.c)
+        self.clock.lap("eos", t0)
 
 
 class Stage:
@@ -198,9 +203,6 @@ class ClassicHydro(HydroStage):
 
     (second order, two rate evaluations a step)."""
 
-    #: the order of the rows of the ghost-filled scalar array ``sa``
-    RHO, PRHO2, C, H, MASS = range(5)
-
     def __init__(self, state: State):
         self.state = state
         problem, p = state.problem, state.p
@@ -213,48 +215,60 @@ class ClassicHydro(HydroStage):
         self.ghosts = GhostMap(problem.domain, problem.boundary)
         n = p.n
         self.f0, self.f1 = Rates(n), Rates(n)
+        self.acc = np.zeros((n, 5))
+        self.cap = 32  # the row width of the neighbour search (grows to the widest row)
         self._y0 = (np.zeros((n, 2)), np.zeros((n, 2)), np.zeros(n), np.zeros(n))
+        self._vhalf = np.zeros((n, 2))
         self.rebuilds = 0
         state.update()
         self.rebuild(reorder=True)
 
     # ------------------------------------------------------------------ neighbours
     def rebuild(self, reorder: bool) -> None:
-        """New ghost map and Verlet list; with ``reorder`` also wrap periodic coordinates and
-        sort the particles by cell (only between steps, never inside one)."""
+        """New ghost map and Verlet half list with its strips; with ``reorder`` also wrap
+        periodic coordinates and sort the particles by cell of the list's own grid, so the
+        search skips the cells behind each particle (only between steps, never inside one)."""
         p = self.state.p
         reach = 2.0 * float(p.h.max()) + self.skin
+        # let go of the old list and record first: the new ones are built in their place
+        # (the peak memory of a run is that of a rebuild)
+        self.offsets = self.nbr = self.rec = None
         if reorder:
             self.ghosts.wrap(p.x)
-            p.permute(neighbors.spatial_order(p.x, reach))
-        self.src, self.sign, self.off = self.ghosts.generate(p.x, reach)
+        xa, ha = self._ghosts(reach)
+        g = neighbors.grid(xa, ha, self.skin)
+        if reorder:
+            # the same positions in a new order: the grid is unchanged; the ghosts are made
+            # again from the new order, as a restart (which builds from the saved order) will
+            p.permute(neighbors.cell_order(p.x, g))
+            xa, ha = self._ghosts(reach)
         total = p.n + self.src.shape[0]
-        self.xa = np.empty((total, 2))
-        self.va = np.empty((total, 2))
-        self.sa = np.empty((5, total))
+        self.rec = np.empty((total, len(classic.REC_FIELDS)))
         self._fill()
-        self.offsets, self.nbr = neighbors.build(self.xa, self.sa[self.H], p.n, self.skin)
+        self.offsets, self.nbr, width = neighbors.build_half(xa, ha, p.n, self.skin, g,
+                                                             ordered=reorder, cap=self.cap)
+        self.cap = max(self.cap, width)
+        self.strips = neighbors.strips(self.offsets, self.nbr, p.n)
         self.x_built, self.h_built = p.x.copy(), p.h.copy()
         self.rebuilds += 1
+
+    def _ghosts(self, reach: float) -> tuple[np.ndarray, np.ndarray]:
+        """A new ghost map; (positions, smoothing lengths) of the reals and ghosts."""
+        p = self.state.p
+        self.src, self.sign, self.off = self.ghosts.generate(p.x, reach)
+        xa = np.concatenate([p.x, self.sign * p.x[self.src] + self.off])
+        return xa, np.concatenate([p.h, p.h[self.src]])
 
     def _stale(self) -> bool:
         p = self.state.p
         return neighbors.needs_rebuild(p.x, self.x_built, p.h, self.h_built, self.skin)
 
     def _fill(self) -> None:
-        """Real and ghost positions, velocities and scalars (P/rho^2 derived here, from the
-        current p and rho, the one place it is computed)."""
+        """The pair loop's record of the real particles and their ghosts (``hydro.classic``;
+        P/rho^2 is derived there, from the current p and rho, the one place it is computed)."""
         p = self.state.p
-        n = p.n
-        self.xa[:n] = p.x
-        self.va[:n] = p.v
-        sa = self.sa
-        sa[self.RHO, :n] = p.rho
-        np.divide(p.p, p.rho * p.rho, out=sa[self.PRHO2, :n])
-        sa[self.C, :n] = p.c
-        sa[self.H, :n] = p.h
-        sa[self.MASS, :n] = p.mass
-        refresh(n, self.src, self.sign, self.off, self.xa, self.va, sa)
+        classic.pack(p.n, p.x, p.v, p.rho, p.p, p.c, p.h, p.mass, self.src, self.sign,
+                     self.off, self.rec)
 
     @property
     def n_ghosts(self) -> int:
@@ -263,16 +277,19 @@ class ClassicHydro(HydroStage):
     def neighbours(self, i: int) -> set[int]:
         """Indices of the real particles interacting with particle i (ghosts mapped back)."""
         n = self.state.p.n
-        nb = self.nbr[self.offsets[i]:self.offsets[i + 1]]
+        nb = neighbors.full_sets(self.offsets, self.nbr, n, i)
         return {int(self.src[j - n]) if j >= n else int(j) for j in nb}
 
     def evaluate(self, f: Rates) -> Rates:
         """Rates of the current state into the buffers f."""
+        clock = self.state.clock
+        t0 = clock.now()
         self._fill()
-        s = self.sa
-        rates(self.state.p.n, self.xa, self.va, s[self.RHO], s[self.PRHO2], s[self.C],
-              s[self.H], s[self.MASS], self.offsets, self.nbr, self.alpha, self.beta,
-              self.eta2, self.volume_form, self.pdv_energy, f.drho, f.dv, f.de, f.vsig)
+        t0 = clock.lap("ghosts", t0)
+        classic.rates(self.state.p.n, self.rec, self.offsets, self.nbr, self.strips, self.alpha,
+                      self.beta, self.eta2, self.volume_form, self.pdv_energy, self.acc,
+                      f.drho, f.dv, f.de, f.vsig)
+        clock.lap("rates", t0)
         return f
 
     def smooth_initial_density(self) -> None:
@@ -280,38 +297,48 @@ class ClassicHydro(HydroStage):
         the reference density of the variable-h rule follows."""
         p = self.state.p
         self._fill()
-        shepard_density(p.n, self.xa, self.sa[self.H], self.sa[self.MASS],
-                        self.sa[self.RHO].copy(), self.offsets, self.nbr, p.rho)
+        classic.shepard_density(p.n, self.rec, self.offsets, self.nbr, self.strips, p.rho)
         p.rho_ref[:] = p.rho
         self.state.update()
 
     # ------------------------------------------------------------------ the verbs
     def rates(self, t: float) -> None:
+        t0 = self.state.clock.now()
         if self._stale():
             self.rebuild(reorder=True)
+        self.state.clock.lap("neighbours", t0)
         self.evaluate(self.f0)
 
     def dt_vote(self, t: float) -> dict[str, float]:
         p = self.state.p
+        t0 = self.state.clock.now()
         cfl, force = step_limits(p.n, p.h, self.f0.vsig, self.f0.dv)
+        self.state.clock.lap("integrate", t0)
         return {"cfl": self.cfl * cfl, "force": self.force_factor * force}
 
     def finalize(self, t: float, dt: float) -> float:
-        p, f0 = self.state.p, self.f0
+        p, f0, clock = self.state.p, self.f0, self.state.clock
         x0, v0, r0, e0 = self._y0
+        t0 = clock.now()
         np.copyto(x0, p.x)
         np.copyto(v0, p.v)
         np.copyto(r0, p.rho)
         np.copyto(e0, p.e)
         advance(p.n, 0.5 * dt, x0, v0, r0, e0, v0, f0.dv, f0.drho, f0.de, p.x, p.v, p.rho, p.e,
                 p.rho_ref)
+        clock.lap("integrate", t0)
         self.state.update()
+        t0 = clock.now()
         if self._stale():
             self.rebuild(reorder=False)
+        clock.lap("neighbours", t0)
         f1 = self.evaluate(self.f1)
-        vhalf = p.v.copy()
+        t0 = clock.now()
+        vhalf = self._vhalf
+        np.copyto(vhalf, p.v)
         advance(p.n, dt, x0, v0, r0, e0, vhalf, f1.dv, f1.drho, f1.de, p.x, p.v, p.rho, p.e,
                 p.rho_ref)
+        clock.lap("integrate", t0)
         self.state.update()
         return 0.0
 
@@ -361,7 +388,9 @@ class ProgrammedBurn(Stage):
 
     def rates(self, t: float) -> None:
         p, tb = self.state.p, self.state.tables
+        t0 = self.state.clock.now()
         self.released = programmed.light(p.n, t, p.t_light, p.W, p.e, p.mass, p.material, tb.q)
+        self.state.clock.lap("programmed", t0)
         if self.released > 0.0:
             self.state.update()
 
@@ -385,6 +414,7 @@ class Kinetics(Stage):
     def __init__(self, state: State, hydro: HydroStage):
         self.state, self.hydro = state, hydro
         self.burn_rate = np.zeros(state.p.n)  # |dW/dt| after the last kinetics update
+        self.substeps = 0  # kinetics sub-steps (one mixture solve each) so far
 
     def dt_vote(self, t: float) -> dict[str, float]:
         rmax = float(self.burn_rate.max())
@@ -394,11 +424,14 @@ class Kinetics(Stage):
         p, tb = self.state.p, self.state.tables
         if self.burn_rate.shape[0] != p.n:
             self.burn_rate = np.zeros(p.n)
-        released, fails, _ = kinetics.react(
+        t0 = self.state.clock.now()
+        released, fails, subs = kinetics.react(
             p.n, t, dt, p.material, tb.burn_kind, tb.burn_par, tb.q, tb.eos_kind, tb.eos_par,
             tb.pmin, p.rho, p.e, p.W, p.aux, p.p, p.c, p.p_front, p.t_shock, self.hydro.drho,
             p.mass, p.h, kinetics.DW_SUBSTEP, self.burn_rate)
+        self.state.clock.lap("kinetics", t0)
         self.state.eos_fails += fails
+        self.substeps += subs
         return released
 
     def checkpoint(self):

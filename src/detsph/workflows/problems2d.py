@@ -17,12 +17,14 @@ from __future__ import annotations
 
 import csv
 import math
+from itertools import pairwise
 from pathlib import Path
 
 import numpy as np
 
 from ..analysis import detonation2d as d2
 from ..deck import load_deck
+from ..errors import DeckError
 from ..io import read_run
 from ..plots import field_map, front_histories
 from ..solver.simulation import Simulation
@@ -37,10 +39,14 @@ ARRIVAL_DX = 3
 
 #: problem -> deck, variants (name -> overrides), field drawn, times of the field maps
 PROBLEMS_2D = {
+    # run 3 (ours, beyond the paper's two runs [rec]: dx halved again at run 2's h/dx; about
+    # 1.3 million particles) runs only when asked for: --variants run1 run2 run3
     "p3": {"deck": "p3", "field": "W", "variants": {
         "run1": [],
-        "run2": ["resolution.dx='0.005 cm'", "sph.h_factor=1.31"]},
-        "times": {"run1": (1.5, 3.0, 4.5), "run2": (1.5, 3.0, 4.5)}},
+        "run2": ["resolution.dx='0.005 cm'", "sph.h_factor=1.31"],
+        "run3": ["resolution.dx='0.0025 cm'", "sph.h_factor=1.31"]},
+        "default": ("run1", "run2"),
+        "times": {"run1": (1.5, 3.0, 4.5), "run2": (1.5, 3.0, 4.5), "run3": (1.5, 3.0, 4.5)}},
     "p4": {"deck": "p4", "field": "W", "variants": {
         f"delta={d:g}": [f"regions.1.x=['0 cm', '{d:g} cm']",
                          f"regions.2.x=['{d:g} cm', '{d + 1.5:g} cm']"] for d in (0.1, 0.2)},
@@ -133,7 +139,11 @@ def study_2d(problem: str, out: Path, overrides: list[str] | None = None,
     out = Path(out).absolute()
     out.mkdir(parents=True, exist_ok=True)
     executor = executor or Executor()
-    names = variants or list(spec["variants"])
+    names = list(variants or spec.get("default", spec["variants"]))
+    unknown = [v for v in names if v not in spec["variants"]]
+    if unknown:
+        raise DeckError(f"{problem} has no variant {', '.join(map(repr, unknown))}; "
+                        f"available: {', '.join(spec['variants'])}")
     done = executor.run([Task(name, variant_task,
                               (problem, name, list(overrides or []),
                                str(out / name.replace("=", "_")),
@@ -185,12 +195,15 @@ def study_2d(problem: str, out: Path, overrides: list[str] | None = None,
         for name, h in hists.items():
             w.writerows([[name, *map(float, r)] for r in h])
     front_histories(hists, out / "history.png", f"{problem}: acceptor fronts on the axis")
-    if problem == "p3" and len(hists) == 2:
+    if problem == "p3" and len(hists) >= 2:
+        # the axis front of each run, and the difference of each run from the next finer one
+        keys = list(hists)
         with (out / "fronts.csv").open("w", newline="") as f:
             w = csv.writer(f)
-            w.writerow(["t_us", *[f"x_det_{k}_mm" for k in hists], "difference_mm"])
+            w.writerow(["t_us", *[f"x_det_{k}_mm" for k in keys],
+                        *[f"{a}_minus_{b}_mm" for a, b in pairwise(keys)]])
             for t in spec["times"]["run1"]:
                 xs = [float(np.interp(t, h[:, 0], np.nan_to_num(h[:, 1], nan=-1.0)))
                       for h in hists.values()]
-                w.writerow([t, *xs, xs[0] - xs[1]])
+                w.writerow([t, *xs, *[a - b for a, b in pairwise(xs)]])
     return rows

@@ -10,5 +10,7 @@ from .p1 import study_p1
 from .p2 import study_p2
 from .problems2d import PROBLEMS_2D, study_2d
 
+__all__ = ["PROBLEMS_2D", "STUDIES"]
+
 STUDIES = {"p1": study_p1, "p2": study_p2,
            **{key: partial(study_2d, key) for key in PROBLEMS_2D}}

@@ -1,0 +1,66 @@
+"""Wall time of each part of the step, for the profile of ``benchmarks/throughput.py``.
+
+The stepper and its stages mark the end of each part with ``lap``::
+
+    t0 = clock.now()
+    rates(...)
+    t0 = clock.lap("rates", t0)
+
+:class:`StageClock` adds the time since ``t0`` to the part's total; the default
+:data:`NO_CLOCK` does nothing (two calls returning 0.0), so an unprofiled run pays about a
+microsecond a step.  The parts are named in :data:`PARTS`.
+"""
+
+from __future__ import annotations
+
+import time
+
+#: the parts of a step, in the order of the profile table
+PARTS = {
+    "neighbours": "rebuild check, ghost map, reordering, Verlet list and its strips",
+    "ghosts": "ghost refresh (positions, velocities, scalars) and P/rho^2",
+    "rates": "the SPH pair loop, eqs. (2)-(4) with the viscosity",
+    "eos": "smoothing length and p, c from (rho, e, W), mixture solves included",
+    "integrate": "predictor-corrector updates and the time-step limits",
+    "programmed": "programmed-burn lighting",
+    "kinetics": "reactive kinetics with its sub-steps and their mixture solves",
+    "checks": "the soundness checks after each step",
+}
+
+
+class NoClock:
+    """The clock of an unprofiled run: records nothing."""
+
+    totals: dict[str, float] = {}
+
+    @staticmethod
+    def now() -> float:
+        return 0.0
+
+    @staticmethod
+    def lap(part: str, t0: float) -> float:
+        return 0.0
+
+
+class StageClock:
+    """Accumulated wall time by part of the step (``totals``, seconds)."""
+
+    def __init__(self):
+        self.totals: dict[str, float] = dict.fromkeys(PARTS, 0.0)
+
+    @staticmethod
+    def now() -> float:
+        return time.perf_counter()
+
+    def lap(self, part: str, t0: float) -> float:
+        """Add the time since t0 to ``part``; return the time now (the next part's t0)."""
+        t = time.perf_counter()
+        self.totals[part] += t - t0
+        return t
+
+    def reset(self) -> None:
+        for k in self.totals:
+            self.totals[k] = 0.0
+
+
+NO_CLOCK = NoClock()

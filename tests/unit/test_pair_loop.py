@@ -1,0 +1,180 @@
+"""The pair loop (each pair once, strip-coloured) against an O(N^2) evaluation of eqs. (2)-(4).
+
+The reference below is written from the equations in docs/method.md §2 with NumPy over all
+pairs; it shares nothing with the kernel but the constants of the cubic B-spline.
+"""
+
+import math
+
+import numba
+import numpy as np
+import pytest
+
+from detsph import neighbors
+from detsph.hydro import classic
+from detsph.hydro.classic import rates, shepard_density
+
+SIGMA = 1.0 / (0.7 * math.pi)
+
+
+def _dw(r, h):
+    q = r / h
+    s = SIGMA / h**3
+    return np.where(q < 1, s * (-3 * q + 2.25 * q * q),
+                    np.where(q < 2, -s * 0.75 * (2 - q) ** 2, 0.0))
+
+
+def _w(r, h):
+    q = r / h
+    s = SIGMA / h**2
+    return np.where(q < 1, s * (1 - 1.5 * q * q + 0.75 * q**3),
+                    np.where(q < 2, s * 0.25 * (2 - q) ** 3, 0.0))
+
+
+def _reference(n, x, v, rho, p, c, h, m, alpha, beta, eta2, volume_form, pdv):
+    """drho, dU, dE, vsig of the first n particles, summing over all particles (O(N^2))."""
+    d = x[:n, None, :] - x[None, :, :]
+    r = np.hypot(d[..., 0], d[..., 1])
+    hi, hk = h[:n, None], h[None, :]
+    inside = (r < 2 * np.maximum(hi, hk)) & (r > 0)
+    rs = np.where(inside, r, 1.0)
+    dw = np.where(inside, 0.5 * (_dw(rs, hi) + _dw(rs, hk)) / rs, 0.0)
+    g = dw[..., None] * d
+    dv = v[:n, None, :] - v[None, :, :]
+    vg = np.sum(dv * g, axis=-1)
+    vr = np.sum(dv * d, axis=-1)
+    hb = 0.5 * (hi + hk)
+    mu = np.where(vr < 0, hb * vr / (r * r + eta2 * hb * hb), 0.0)
+    q = 2 / (rho[:n, None] + rho[None, :]) * (-alpha * mu * 0.5 * (c[:n, None] + c[None, :])
+                                              + beta * mu * mu)
+    q = np.where(inside, q, 0.0)
+    pr = p / rho**2
+    term = m[None, :] * (pr[:n, None] + pr[None, :] + q)
+    if volume_form:
+        drho = rho[:n] * np.sum(m[None, :] / rho[None, :] * vg, axis=1)
+    else:
+        drho = np.sum(m[None, :] * vg, axis=1)
+    acc = -np.sum(term[..., None] * g, axis=1)
+    if pdv:
+        de = 0.5 * np.sum(m[None, :] * (2 * pr[:n, None] + q) * vg, axis=1)
+    else:
+        de = 0.5 * np.sum(term * vg, axis=1)
+    mumax = np.max(np.where(inside, -mu, 0.0), axis=1)
+    vsig = c[:n] + np.hypot(v[:n, 0], v[:n, 1]) + 1.2 * (alpha * c[:n] + beta * mumax)
+    return drho, acc, de, vsig
+
+
+def _cloud(seed, n_real, n_ghost):
+    """A jittered lattice of real particles with varied h, rho, p and a converging flow, and
+    ghost particles beyond x = 0 (indices >= n)."""
+    rng = np.random.default_rng(seed)
+    side = int(np.sqrt(n_real))
+    g = (np.stack(np.meshgrid(np.arange(side), np.arange(side), indexing="ij"), -1)
+         .reshape(-1, 2) + 0.5) * 0.1
+    x = g + rng.normal(scale=0.02, size=g.shape)
+    ghost = x[rng.choice(len(x), n_ghost, replace=False)] * np.array([-1.0, 1.0])
+    x = np.concatenate([x, ghost])
+    total = len(x)
+    h = 0.133 * (1 + 0.3 * rng.random(total))
+    rho = 1.5 + rng.random(total)
+    p = 10 * rng.random(total)
+    c = 2 + rng.random(total)
+    m = rho * 0.01
+    v = -0.5 * (x - x.mean(axis=0)) + rng.normal(scale=0.3, size=x.shape)
+    return len(g), x, v, rho, p, c, h, m
+
+
+def _record(x, v, rho, p, c, h, m):
+    """The pair loop's record, column by column (``classic.REC_FIELDS``)."""
+    cols = {"x": x[:, 0], "y": x[:, 1], "vx": v[:, 0], "vy": v[:, 1], "rho": rho,
+            "p/rho^2": p / rho**2, "c": c, "h": h, "m": m, "1/h": 1 / h}
+    return np.stack([cols[k] for k in classic.REC_FIELDS], axis=1)
+
+
+def _kernel(n, x, v, rho, p, c, h, m, alpha, beta, eta2, volume_form, pdv, skin=0.04):
+    offsets, nbr = neighbors.build(x, h, n, skin, half=True)
+    strips = neighbors.strips(offsets, nbr, n)
+    out = np.zeros(n), np.zeros((n, 2)), np.zeros(n), np.zeros(n)
+    rates(n, _record(x, v, rho, p, c, h, m), offsets, nbr, strips, alpha, beta, eta2,
+          volume_form, pdv, np.zeros((n, 5)), *out)
+    return out
+
+
+@pytest.mark.parametrize("volume_form,pdv", [(False, False), (True, False), (False, True)])
+def test_rates_match_all_pairs_sum(volume_form, pdv):
+    n, x, v, rho, p, c, h, m = _cloud(1, 1600, 120)
+    args = (n, x, v, rho, p, c, h, m, 1.0, 2.0, 0.01, volume_form, pdv)
+    got = _kernel(*args)
+    ref = _reference(*args)
+    for a, b in zip(got, ref, strict=True):
+        scale = np.max(np.abs(b))
+        assert np.max(np.abs(a - b)) <= 1e-12 * scale
+
+
+def test_strips_colouring_is_race_free():
+    """Every real neighbour of a particle of strip s lies in strip s or s + 1."""
+    n, x, v, rho, p, c, h, m = _cloud(2, 8100, 300)
+    offsets, nbr = neighbors.build(x, h, n, 0.04, half=True)
+    b = neighbors.strips(offsets, nbr, n)
+    assert b[0] == 0 and b[-1] == n and np.all(np.diff(b) > 0)
+    assert len(b) > 3  # the test needs several strips
+    owner = np.searchsorted(b, np.arange(n), side="right") - 1
+    i = np.repeat(np.arange(n), np.diff(offsets))
+    real = nbr < n
+    assert np.all(nbr[real] > i[real])
+    assert np.all(owner[nbr[real]] - owner[i[real]] <= 1)
+
+
+def test_rates_do_not_depend_on_thread_count():
+    """The summation order is fixed by the list: 1 and 2 threads agree bit for bit."""
+    n, x, v, rho, p, c, h, m = _cloud(3, 8100, 300)
+    args = (n, x, v, rho, p, c, h, m, 1.0, 2.0, 0.01, False, False)
+    old = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        one = _kernel(*args)
+        numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
+        two = _kernel(*args)
+    finally:
+        numba.set_num_threads(old)
+    for a, b in zip(one, two, strict=True):
+        assert np.array_equal(a, b)
+
+
+def test_shepard_density_matches_all_pairs_sum():
+    n, x, v, rho, p, c, h, m = _cloud(4, 1600, 120)
+    offsets, nbr = neighbors.build(x, h, n, 0.04, half=True)
+    strips = neighbors.strips(offsets, nbr, n)
+    out = np.zeros(n)
+    shepard_density(n, _record(x, v, rho, p, c, h, m), offsets, nbr, strips, out)
+    d = x[:n, None, :] - x[None, :, :]
+    r = np.hypot(d[..., 0], d[..., 1])
+    w = 0.5 * (_w(r, h[:n, None]) + _w(r, h[None, :]))
+    ref = np.sum(m * w, axis=1) / np.sum(m / rho * w, axis=1)
+    assert np.max(np.abs(out - ref)) <= 1e-12 * ref.max()
+
+
+def test_full_sets_from_half_list():
+    n, x, v, rho, p, c, h, m = _cloud(5, 900, 60)
+    offsets, nbr = neighbors.build(x, h, n, 0.04, half=True)
+    full_o, full_n = neighbors.build(x, h, n, 0.04)
+    for i in range(0, n, 37):
+        want = set(full_n[full_o[i]:full_o[i + 1]].tolist())
+        assert neighbors.full_sets(offsets, nbr, n, i) == want
+
+
+def test_pack_mirrors_and_shifts_ghosts():
+    """Ghost rows are x = sign x_src + off, v = sign v_src, with the source's scalars."""
+    rng = np.random.default_rng(6)
+    n, g = 50, 20
+    x, v = rng.random((n, 2)), rng.normal(size=(n, 2))
+    rho, p, c, h, m = (1 + rng.random(n) for _ in range(5))
+    src = rng.integers(0, n, g)
+    sign = rng.choice([-1.0, 1.0], size=(g, 2))
+    off = rng.normal(size=(g, 2))
+    rec = np.empty((n + g, len(classic.REC_FIELDS)))
+    classic.pack(n, x, v, rho, p, c, h, m, src, sign, off, rec)
+    xa = np.concatenate([x, sign * x[src] + off])
+    va = np.concatenate([v, sign * v[src]])
+    full = [np.concatenate([a, a[src]]) for a in (rho, p, c, h, m)]
+    assert np.allclose(rec, _record(xa, va, *full), rtol=1e-15, atol=0)
