@@ -41,22 +41,13 @@ def w_cubic(r: float, h: float) -> float:
 @njit(inline="always")
 def dw_cubic(r: float, h: float) -> float:
     """dW/dr of the 2D cubic B-spline (negative inside the support)."""
-    q = r / h
-    s = _SIGMA2D / (h * h * h)
-    if q < 1.0:
-        return s * (-3.0 * q + 2.25 * q * q)
-    if q < 2.0:
-        t = 2.0 - q
-        return -s * 0.75 * t * t
-    return 0.0
+    return dw_cubic_inv(r, 1.0 / h)
 
 
 @njit(inline="always")
 def dw_sym(r: float, hi: float, hj: float) -> float:
     """dW/dr of the symmetrised kernel (W(r,h_i) + W(r,h_j))/2; one evaluation if h_i == h_j."""
-    if hi == hj:
-        return dw_cubic(r, hi)
-    return 0.5 * (dw_cubic(r, hi) + dw_cubic(r, hj))
+    return dw_sym_inv(r, 1.0 / hi, 1.0 / hj)
 
 
 @njit(inline="always")
@@ -69,7 +60,7 @@ def w_sym(r: float, hi: float, hj: float) -> float:
 
 @njit(inline="always")
 def dw_cubic_inv(r: float, hinv: float) -> float:
-    """dW/dr of the 2D cubic B-spline from 1/h (``dw_cubic`` up to round-off)."""
+    """dW/dr of the 2D cubic B-spline from 1/h."""
     q = r * hinv
     s = _SIGMA2D * hinv * hinv * hinv
     if q < 1.0:

@@ -141,6 +141,15 @@ def cell_order(x: np.ndarray, g: Grid) -> np.ndarray:
     return order
 
 
+@njit(inline="always")
+def _near(xi, yi, hi, x, h, j, skin):
+    """Whether particle j lies within 2 max(h_i, h_j) + skin of (xi, yi)."""
+    dx = xi - x[j, 0]
+    dy = yi - x[j, 1]
+    rc = SUPPORT * max(hi, h[j]) + skin
+    return dx * dx + dy * dy < rc * rc
+
+
 @njit(parallel=True)
 def _scan_half(n, x, h, skin, rorder, rstart, gorder, gstart, lo_x, lo_y, cell, ncx, ncy,
                ordered, cap, slab, count):
@@ -159,21 +168,13 @@ def _scan_half(n, x, h, skin, rorder, rstart, gorder, gstart, lo_x, lo_y, cell, 
                 if not (ordered and (ax < cx or (ax == cx and ay < cy))):
                     for q in range(rstart[c], rstart[c + 1]):
                         j = rorder[q]
-                        if j <= i:
-                            continue
-                        dx = xi - x[j, 0]
-                        dy = yi - x[j, 1]
-                        rc = SUPPORT * max(hi, h[j]) + skin
-                        if dx * dx + dy * dy < rc * rc:
+                        if j > i and _near(xi, yi, hi, x, h, j, skin):
                             if k < cap:
                                 slab[i, k] = j
                             k += 1
                 for q in range(gstart[c], gstart[c + 1]):
                     j = n + gorder[q]
-                    dx = xi - x[j, 0]
-                    dy = yi - x[j, 1]
-                    rc = SUPPORT * max(hi, h[j]) + skin
-                    if dx * dx + dy * dy < rc * rc:
+                    if _near(xi, yi, hi, x, h, j, skin):
                         if k < cap:
                             slab[i, k] = j
                         k += 1
