@@ -67,8 +67,11 @@ RHO_TORN = 1e-4
 
 
 @njit(parallel=True)
-def advance(n, dt, x0, v0, rho0, e0, vx, dv, drho, de, x, v, rho, e, rho_ref):
-    """y = y0 + dt f: positions move with the velocity vx, the rest with their rates.
+def advance(n, dt, x0, v0, rho0, e0, vx, dv, drho, de, x, v, rho, e, rho_ref, save):
+    """y = y0 + dt f: positions move with the velocity vx, the rest with their rates.  With
+    ``save`` the current state is first kept as y0 (the predictor), in the same pass.  ``vx``
+    may be ``v`` itself (the corrector moves with the predicted velocity): each element is
+    read before it is overwritten.
 
     Density: where the linear update would take away more than half the density in one step
     (a particle torn off a free surface), the continuity equation is integrated exactly as
@@ -77,6 +80,12 @@ def advance(n, dt, x0, v0, rho0, e0, vx, dv, drho, de, x, v, rho, e, rho_ref):
     particle's density is kept above RHO_TORN = 1e-4 of its initial density ``rho_ref`` (it
     is void by then: its pressure is zero in every EOS)."""
     for i in prange(n):
+        if save:
+            for a in range(2):
+                x0[i, a] = x[i, a]
+                v0[i, a] = v[i, a]
+            rho0[i] = rho[i]
+            e0[i] = e[i]
         for a in range(2):
             x[i, a] = x0[i, a] + dt * vx[i, a]
             v[i, a] = v0[i, a] + dt * dv[i, a]
@@ -218,7 +227,6 @@ class ClassicHydro(HydroStage):
         self.acc = np.zeros((n, 5))
         self.cap = 32  # the row width of the neighbour search (grows to the widest row)
         self._y0 = (np.zeros((n, 2)), np.zeros((n, 2)), np.zeros(n), np.zeros(n))
-        self._vhalf = np.zeros((n, 2))
         self.rebuilds = 0
         state.update()
         self.rebuild(reorder=True)
@@ -320,12 +328,8 @@ class ClassicHydro(HydroStage):
         p, f0, clock = self.state.p, self.f0, self.state.clock
         x0, v0, r0, e0 = self._y0
         t0 = clock.now()
-        np.copyto(x0, p.x)
-        np.copyto(v0, p.v)
-        np.copyto(r0, p.rho)
-        np.copyto(e0, p.e)
         advance(p.n, 0.5 * dt, x0, v0, r0, e0, v0, f0.dv, f0.drho, f0.de, p.x, p.v, p.rho, p.e,
-                p.rho_ref)
+                p.rho_ref, True)
         clock.lap("integrate", t0)
         self.state.update()
         t0 = clock.now()
@@ -334,10 +338,8 @@ class ClassicHydro(HydroStage):
         clock.lap("neighbours", t0)
         f1 = self.evaluate(self.f1)
         t0 = clock.now()
-        vhalf = self._vhalf
-        np.copyto(vhalf, p.v)
-        advance(p.n, dt, x0, v0, r0, e0, vhalf, f1.dv, f1.drho, f1.de, p.x, p.v, p.rho, p.e,
-                p.rho_ref)
+        advance(p.n, dt, x0, v0, r0, e0, p.v, f1.dv, f1.drho, f1.de, p.x, p.v, p.rho, p.e,
+                p.rho_ref, False)
         clock.lap("integrate", t0)
         self.state.update()
         return 0.0
