@@ -77,7 +77,7 @@ def test_torn_particle_density_stays_positive():
     rho0 = np.array([1.0, 1.0, 1.0])
     drho = np.array([-2.0, -8.0, -400.0])  # dt drho / rho0 = -0.2, -0.8, -40
     x, v, rho, e = z2.copy(), z2.copy(), z1.copy(), z1.copy()
-    advance(n, dt, z2, z2, rho0, z1, z2, z2, drho, z1, x, v, rho, e, np.full(n, 1.8))
+    advance(n, dt, z2, z2, rho0, z1, z2, z2, drho, z1, x, v, rho, e, np.full(n, 1.8), False)
     assert rho[0] == pytest.approx(0.8, abs=1e-15)          # linear
     assert rho[1] == pytest.approx(math.exp(-0.8), rel=1e-14)  # exact log form, not 0.2
     assert rho[2] == pytest.approx(RHO_TORN * 1.8, rel=1e-14)  # the floor
