@@ -77,9 +77,15 @@ def _shocked_tatb(sim: Simulation) -> int:
     return int(((p.material == sample) & (p.p > 1.0)).sum())
 
 
+def _substeps(sim: Simulation) -> int:
+    """Kinetics sub-steps (one mixture solve each) so far; 0 without kinetics."""
+    return sum(getattr(s, "substeps", 0) for s in sim.stepper.stages)
+
+
 def measure(side: int, steps: int, warmup: int, case: str):
-    """(particles, updates/s, {part: seconds}, wall seconds) of ``steps`` steps after the
-    warm-up (compilation; for ``reacting`` also until the shock is in the TATB)."""
+    """(particles, updates/s, {part: seconds}, wall seconds, kinetics sub-steps a step) of
+    ``steps`` steps after the warm-up (compilation; for ``reacting`` also until the shock is
+    in the TATB)."""
     sim = Simulation(problem_from_dict(deck(side, case)))
     for _ in range(warmup):
         sim.advance(sim.problem.time.end)
@@ -88,11 +94,13 @@ def measure(side: int, steps: int, warmup: int, case: str):
             sim.advance(sim.problem.time.end)
     clock = StageClock()
     sim.stepper.state.clock = clock
+    sub0 = _substeps(sim)
     t0 = time.perf_counter()
     for _ in range(steps):
         sim.advance(sim.problem.time.end)
     wall = time.perf_counter() - t0
-    return sim.particles.n, sim.particles.n * steps / wall, dict(clock.totals), wall
+    return (sim.particles.n, sim.particles.n * steps / wall, dict(clock.totals), wall,
+            (_substeps(sim) - sub0) / steps)
 
 
 def main() -> None:
@@ -109,9 +117,10 @@ def main() -> None:
         rate = {}
         for nt in a.threads:
             numba.set_num_threads(min(nt, numba.config.NUMBA_NUM_THREADS))
-            n, ups, parts, wall = measure(a.side, a.steps, a.warmup, case)
+            n, ups, parts, wall, subs = measure(a.side, a.steps, a.warmup, case)
             rate[nt] = ups
-            print(f"{case} threads {nt}: {n} particles, {ups:.3e} particle-updates/s")
+            print(f"{case} threads {nt}: {n} particles, {ups:.3e} particle-updates/s"
+                  + (f", {subs:.0f} kinetics sub-steps a step" if subs else ""))
             if not a.no_profile:
                 other = wall - sum(parts.values())
                 for k, v in (*parts.items(), ("other", other)):

@@ -74,26 +74,23 @@ def _scan(n, x, h, skin, order, start, lo_x, lo_y, cell, ncx, ncy, offsets, nbr,
 
 
 def build(x: np.ndarray, h: np.ndarray, n: int, skin: float, half: bool = False):
-    """CSR Verlet list of the first n particles among all of ``x`` (real then ghosts).
+    """CSR Verlet list of the first n particles among all of ``x`` (real then ghosts), by a
+    plain two-pass search over all 9 cells: the reference ``build_half`` (the solver's) is
+    tested against, and the full list for diagnostics.
 
     Returns (offsets, nbr): the neighbours of i are nbr[offsets[i]:offsets[i+1]] (int32);
     with ``half`` only those j > i (module docstring).
     """
-    cell = SUPPORT * float(h.max()) + skin
-    lo = x.min(axis=0) - 1e-9 * cell
-    span = x.max(axis=0) - lo
-    ncx = max(int(span[0] / cell) + 1, 1)
-    ncy = max(int(span[1] / cell) + 1, 1)
-    order, start = bin_particles(x, lo[0], lo[1], cell, ncx, ncy)
     if x.shape[0] >= 2**31:
         raise ValueError("more than 2^31 particles: the neighbour indices are 32-bit")
+    g = grid(x, h, skin)
+    order, start = bin_particles(x, g.lo_x, g.lo_y, g.cell, g.ncx, g.ncy)
+    args = (n, x, h, skin, order, start, g.lo_x, g.lo_y, g.cell, g.ncx, g.ncy)
     offsets = np.zeros(n + 1, np.int64)
-    dummy = np.empty(0, np.int32)
-    _scan(n, x, h, skin, order, start, lo[0], lo[1], cell, ncx, ncy, offsets, dummy, False,
-          half)
+    _scan(*args, offsets, np.empty(0, np.int32), False, half)
     offsets = np.cumsum(offsets)
     nbr = np.empty(offsets[-1], np.int32)
-    _scan(n, x, h, skin, order, start, lo[0], lo[1], cell, ncx, ncy, offsets, nbr, True, half)
+    _scan(*args, offsets, nbr, True, half)
     return offsets, nbr
 
 

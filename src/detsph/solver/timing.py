@@ -18,7 +18,7 @@ import time
 #: the parts of a step, in the order of the profile table
 PARTS = {
     "neighbours": "rebuild check, ghost map, reordering, Verlet list and its strips",
-    "ghosts": "ghost refresh (positions, velocities, scalars) and P/rho^2",
+    "ghosts": "the pair loop's record of the real and ghost particles (P/rho^2, 1/h)",
     "rates": "the SPH pair loop, eqs. (2)-(4) with the viscosity",
     "eos": "smoothing length and p, c from (rho, e, W), mixture solves included",
     "integrate": "predictor-corrector updates and the time-step limits",
@@ -57,10 +57,6 @@ class StageClock:
         t = time.perf_counter()
         self.totals[part] += t - t0
         return t
-
-    def reset(self) -> None:
-        for k in self.totals:
-            self.totals[k] = 0.0
 
 
 NO_CLOCK = NoClock()
