@@ -4,6 +4,7 @@
                [--restart] [--checkpoint-every S]  continue from the last checkpoint
     detsph study p1|...|p6|gap --out DIR [--set k=v ...] a problem's study (figures, tables)
                [--jobs N] [--scheduler ADDRESS]    variants in N processes / on a Dask cluster
+    detsph study p2-tracers --out DIR               SPH against the grid code, tracer by tracer
     detsph verify [--quick|--full] [--out DIR]        verification suite and report
     detsph calibrate mk --explosive E --out DIR       fit MK-R to a Pop plot (once per HE)
                [--jobs N] [--scheduler ADDRESS]    the points of an iteration in parallel
@@ -80,7 +81,8 @@ def cmd_study(a) -> int:
     keys = {"p1": ("n", "t", "front_half_err", "front_075_err", "peak_ratio", "plateau_err",
                    "p_surface_err", "l1_p", "l1_order", "wall_s"),
             "p2": ("kinetics", "U_kms", "P_GPa", "xstar_mm", "tstar_us", "xstar_speed_mm",
-                   "u_shock_kms", "d_final_kms", "wall_s")}.get(
+                   "u_shock_kms", "d_final_kms", "wall_s"),
+            "p2-tracers": ("U_kms", "n", "xstar_grid_mm", "xstar_sph_mm", "ratio")}.get(
         a.problem, ("variant", "steady_detonation", "burned_fraction", "front_speed_kms",
                     "dead_zone_mm2", "particles", "wall_s"))
     print("  ".join(f"{k:>14}" for k in keys))

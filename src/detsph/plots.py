@@ -329,3 +329,69 @@ def front_histories(hists: dict, path: Path, title: str) -> Path:
     fig.savefig(path, dpi=130)
     plt.close(fig)
     return path
+
+
+def tracer_comparison(tables: dict, depths, results: dict, path: Path, profile_path: Path,
+                      title: str, cumulative) -> tuple[Path, Path]:
+    """Two figures comparing codes (label -> tracer table of ``analysis.tracers``):
+    ``path``: per depth (columns), p, rho_r, F = 1 - W and the burned fraction the ignition and
+    growth terms gave (``cumulative``), against the time since the tracer's shock arrival
+    (p first above 1 GPa); ``profile_path``: p, rho and F along x at one time
+    (``results[label]["profile"]``: columns x, p, rho, F)."""
+    styles = {"grid": ("k", "-"), "sph": ("C3", "-")}
+    fig, axes = plt.subplots(4, len(depths), figsize=(3.3 * len(depths), 9.5), squeeze=False,
+                             sharex=True)
+    for label, tab in tables.items():
+        col, ls = styles.get(label, ("C0", "-"))
+        for j, dep in enumerate(depths):
+            m = tab["tracer"] == j
+            t, p = tab["t_us"][m], tab["p_GPa"][m]
+            if not np.any(p > 1.0):
+                continue
+            ta = t[np.argmax(p > 1.0)]
+            s = t - ta
+            keep = s >= -0.05
+            axes[0, j].plot(s[keep], p[keep], color=col, ls=ls, lw=1, label=label)
+            axes[1, j].plot(s[keep], tab["rho_r"][m][keep], color=col, ls=ls, lw=1)
+            axes[2, j].semilogy(s[keep], np.maximum(1 - tab["W"][m][keep], 1e-5), color=col,
+                                ls=ls, lw=1)
+            ig = cumulative(t, tab["ignition_per_us"][m])
+            gr = cumulative(t, tab["growth_per_us"][m])
+            axes[3, j].semilogy(s[keep], np.maximum(ig[keep], 1e-5), color=col, ls="-", lw=1,
+                                label=f"{label}: ignition")
+            axes[3, j].semilogy(s[keep], np.maximum(gr[keep], 1e-5), color=col, ls="--", lw=1,
+                                label=f"{label}: growth")
+            axes[0, j].set_title(f"depth {dep:g} mm")
+    for j in range(len(depths)):
+        axes[-1, j].set_xlabel("t - t_arrival (us)")
+        axes[-1, j].set_xlim(-0.05, 0.6)
+        for k in range(4):
+            axes[k, j].grid(alpha=0.3)
+    for k, lab in enumerate(("p (GPa)", "rho_r (g/cm3)", "F = 1 - W", "F from each term")):
+        axes[k, 0].set_ylabel(lab)
+    axes[0, 0].legend(fontsize=7)
+    axes[3, 0].legend(fontsize=6)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+    fig, axes = plt.subplots(3, 1, figsize=(8, 7.5), sharex=True)
+    for label, res in results.items():
+        col, ls = styles.get(label, ("C0", "-"))
+        pr = res["profile"]
+        xf = pr[np.nonzero(pr[:, 1] > 1.0)[0][-1], 0] if np.any(pr[:, 1] > 1.0) else pr[-1, 0]
+        m = (pr[:, 0] > xf - 1.0) & (pr[:, 0] < xf + 0.2)
+        for k in range(3):
+            axes[k].plot(pr[m, 0], pr[m, k + 1], ".-", color=col, ms=2, lw=0.6,
+                         label=f"{label} (t = {res['profile_t']:.3g} us)")
+    for k, lab in enumerate(("p (GPa)", "rho (g/cm3)", "F = 1 - W")):
+        axes[k].set_ylabel(lab)
+        axes[k].grid(alpha=0.3)
+    axes[-1].set_xlabel("x (mm)")
+    axes[0].legend(fontsize=8)
+    axes[0].set_title(f"{title}: the shock front")
+    fig.tight_layout()
+    fig.savefig(profile_path, dpi=110)
+    plt.close(fig)
+    return Path(path), Path(profile_path)

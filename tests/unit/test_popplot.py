@@ -36,6 +36,26 @@ def test_fast_transition_does_not_bend_the_initial_shock_line():
     assert abs(rd.u_shock - u) < 1e-6
 
 
+def test_overdriven_detonation_gives_x_star_independent_of_the_sample_length():
+    """A new detonation overdriven to 1.15 D_CJ and relaxing to D_CJ with a 1 us time
+    constant: x* must not depend on how long the sample runs after the transition (a line
+    through all of an 8 us sample meets the initial-shock line late); the answer is the
+    intersection of the initial shock with the detonation's first microsecond."""
+    d, u, ts, tau = 7.58, 4.5, 0.5, 1.0
+    t = np.arange(0.0, 8.0, 0.02)
+    s = np.maximum(t - ts, 0.0)
+    x = 15.0 + np.where(t < ts, u * t, u * ts + d * s + 0.15 * d * tau * (1 - np.exp(-s / tau)))
+    short = t <= ts + 1.5
+    a = run_distance(t[short], x[short], 15.0, d)
+    b = run_distance(t, x, 15.0, d)
+    assert abs(a.xstar - b.xstar) < 1e-9
+    # the detonation's first microsecond, fitted by a line, meets u t slightly before ts
+    ss = s[(t >= ts) & (t <= ts + 1.0)]
+    slope = np.polyfit(ss, d * ss + 0.15 * d * tau * (1 - np.exp(-ss / tau)), 1)
+    t_meet = ts - slope[1] / (slope[0] - u)
+    assert abs(a.tstar - t_meet) < 0.03 and abs(a.xstar - u * t_meet) < 0.1
+
+
 def test_no_detonation_gives_nan():
     t = np.arange(0.0, 5.0, 0.1)
     rd = run_distance(t, 15.0 + 4.0 * t, 15.0, 7.58)

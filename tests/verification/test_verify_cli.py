@@ -23,6 +23,10 @@ def test_verify_quick_passes_and_writes_its_report(tmp_path, capsys):
     failed = [c for c in checks if c["pass"] != "True"]
     assert not failed, failed
     assert all(c["reference"] and c["source"] for c in checks)
+    # every check has a bound it can fail; figures without one are measurements, apart
+    assert all(any(op in c["bound"] for op in ("<", ">", "within", "completes"))
+               for c in checks), [c["bound"] for c in checks]
+    assert (out / "measurements.csv").is_file()
     report = (out / "report.md").read_text()
     assert f"{len(checks)} of {len(checks)} checks pass" in report
     assert (out / "sod.png").is_file() and (out / "p1.png").is_file()

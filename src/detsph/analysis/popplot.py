@@ -9,9 +9,18 @@ point where the extrapolated initial-shock trajectory meets the detonation traje
 initial-shock line is fitted over the first ``early`` us (0.4) of the front in the HE, or
 over the first half of the time until the front first runs at 0.95 D_CJ if that is shorter
 (a fast transition must not bend the initial-shock line), the detonation line over the
-points, from the first one on, whose local front speed is above 0.95 D_CJ (so a front
-stopped at the end of the sample does not bend it); x* is measured from the screen/HE
-interface and t* from the shock's entry.
+points within ``DET_WINDOW`` (1 us) of the first one whose local front speed is above
+0.95 D_CJ, and among them only those still that fast (so a front stopped at the end of the
+sample does not bend it); x* is measured from the screen/HE interface and t* from the shock's
+entry.
+
+The fixed detonation window makes x* a property of the transition, not of how long the run
+went on after it.  Behind a fast transition the new detonation is overdriven and slows to
+D_CJ over microseconds, so a line fitted to all of a long sample is shallower and meets the
+initial-shock line later: on problem 2 at U = 1.35 km/s the 1D grid code gave x* = 2.98 mm
+from 8 us of run and 2.22 mm from the first 1 us of detonation, where the SPH run, stopped
+about 1.5 us after the transition, gave 2.26 mm (docs/verification/p2_sph_vs_grid.md).
+Windows of 0.5-2 us change x* by under 4 % at every point of that series.
 For comparison ``speed_criterion`` gives where the front speed first exceeds 0.95 D_CJ.
 """
 
@@ -62,9 +71,11 @@ class RunDistance:
 
 
 PERSIST = 3  # consecutive fast samples that mark the detonation
+DET_WINDOW = 1.0  # us after the onset of detonation over which its line is fitted
 
 
-def run_distance(t, x, x_interface: float, d_cj: float, early: float = 0.4) -> RunDistance:
+def run_distance(t, x, x_interface: float, d_cj: float, early: float = 0.4,
+                 window: float = DET_WINDOW) -> RunDistance:
     """x* and t* from a front trajectory (see the module docstring)."""
     nan = float("nan")
     if t.size < 6:
@@ -90,9 +101,9 @@ def run_distance(t, x, x_interface: float, d_cj: float, early: float = 0.4) -> R
     if fast.size == 0:
         return RunDistance(nan, nan, nan, nan, float(a1), d_final)
     i0 = fast[0]
-    # the detonation line: the points after the front first ran at 0.95 D_CJ that still run
-    # that fast (not those where the front has reached the far end of the sample)
-    det = (np.arange(t.size) >= i0) & (v > 0.95 * d_cj)
+    # the detonation line: the points within ``window`` of the onset that still run at
+    # 0.95 D_CJ (not those where the front has reached the far end of the sample)
+    det = (np.arange(t.size) >= i0) & (tt <= tt[i0] + window) & (v > 0.95 * d_cj)
     if det.sum() < 3:
         return RunDistance(nan, nan, float(xx[i0]), float(tt[i0]), float(a1), d_final)
     a2, b2 = np.polyfit(tt[det], xx[det], 1)

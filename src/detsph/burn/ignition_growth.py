@@ -41,18 +41,26 @@ def check(params: dict[str, float]) -> str | None:
 
 
 @njit(inline="always")
-def rate(W, P, rho_r, P_front, t_since_shock, par):
-    """dW/dt (<= 0) of one particle."""
+def terms(W, P, rho_r, par):
+    """(ignition, growth, completion): the three terms of dF/dt (each >= 0) of one particle,
+    apart, as the tracers of ``analysis.tracers`` report them; ``rate`` is minus their sum."""
     F = 1.0 - W
     if W <= 0.0:
-        return 0.0
-    dF = 0.0
+        return 0.0, 0.0, 0.0
+    ig = g1 = g2 = 0.0
     eta = rho_r / par[RHO0] - 1.0 - par[A]
     if F < par[F_IGMAX] and eta > 0.0:
-        dF += par[I_IG] * W ** par[B] * eta ** par[X]
+        ig = par[I_IG] * W ** par[B] * eta ** par[X]
     if P > 0.0:
         if F < par[F_G1MAX] and F > 0.0:
-            dF += par[G1] * W ** par[C] * F ** par[D] * P ** par[Y]
+            g1 = par[G1] * W ** par[C] * F ** par[D] * P ** par[Y]
         if F > par[F_G2MIN] and F > 0.0:
-            dF += par[G2] * W ** par[E] * F ** par[G] * P ** par[Z]
-    return -dF
+            g2 = par[G2] * W ** par[E] * F ** par[G] * P ** par[Z]
+    return ig, g1, g2
+
+
+@njit(inline="always")
+def rate(W, P, rho_r, P_front, t_since_shock, par):
+    """dW/dt (<= 0) of one particle."""
+    ig, g1, g2 = terms(W, P, rho_r, par)
+    return -(ig + g1 + g2)

@@ -43,7 +43,9 @@ def rate(kind, par, W, P, rho_r, P_front, t_since_shock):
 
 
 @njit
-def _reactant_density(rho, W, phi):
+def reactant_density(rho, W, phi):
+    """The reactant-phase density W rho / phi of the mixture (rho for pure reactant or an
+    unset volume fraction): what the ignition term sees."""
     if W >= 1.0 - mixture.W_PURE or not (phi > 0.0 and phi <= 1.0):
         return rho
     return W * rho / phi
@@ -82,7 +84,7 @@ def react(n, t, dt, mat, bkind, bpar, q, kind, par, pmin, rho, e, W, aux, p, c, 
         for _ in range(100000):
             if left <= 0.0 or W[i] <= 0.0:
                 break
-            rho_r = _reactant_density(rho[i], W[i], aux[i, 0])
+            rho_r = reactant_density(rho[i], W[i], aux[i, 0])
             r = rate(bk, bpar[k], W[i], p[i], rho_r, p_front[i], ts)
             if r >= 0.0:
                 r = 0.0

@@ -8,9 +8,10 @@ from functools import partial
 
 from .p1 import study_p1
 from .p2 import study_p2
+from .p2_compare import study_p2_tracers
 from .problems2d import PROBLEMS_2D, study_2d
 
 __all__ = ["PROBLEMS_2D", "STUDIES"]
 
-STUDIES = {"p1": study_p1, "p2": study_p2,
+STUDIES = {"p1": study_p1, "p2": study_p2, "p2-tracers": study_p2_tracers,
            **{key: partial(study_2d, key) for key in PROBLEMS_2D}}

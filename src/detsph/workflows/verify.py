@@ -278,10 +278,13 @@ def eos_checks() -> list[tuple[str, float, float, float, str]]:
 # ----------------------------------------------------------------------------- detsph verify
 LEVELS = {
     "quick": {"sod": (100, 200), "noh": (40, 60), "sedov": (40, 60), "p1": (300,),
-              "p1_grid": (600,), "sod_grid": (100, 200), "p2": (1.0,), "p2_n": 600},
+              "p1_grid": (600,), "sod_grid": (100, 200), "p2": (1.0,), "p2_n": 600,
+              "p2_ns": (600,), "p2_bound": 0.15, "p2_kinetics": (("I&G LX-17", "lx17-ig1997"),)},
     "full": {"sod": (100, 200, 400), "noh": (40, 60, 80), "sedov": (40, 60, 80),
              "p1": (300, 1500, 3000), "p1_grid": (300, 600), "sod_grid": (100, 200, 400),
-             "p2": (0.72, 0.85, 1.0, 1.15, 1.35), "p2_n": 3000},
+             "p2": (0.72, 0.85, 1.0, 1.15, 1.35), "p2_n": 3000,
+             "p2_ns": (1500, 3000, 6000), "p2_bound": 0.05,
+             "p2_kinetics": (("I&G LX-17", "lx17-ig1997"), ("MK-R TATB", "tatb-mk"))},
 }
 
 
@@ -301,10 +304,18 @@ def run_verify(out, level: str = "quick", progress=print) -> list[dict]:
     figs: list[str] = []
     t_start = time.perf_counter()
 
+    measurements: list[dict] = []
+
     def check(group, name, value, bound, ok, reference, source):
         checks.append({"group": group, "check": name, "value": value, "bound": bound,
                        "pass": bool(ok), "reference": reference, "source": source})
         progress(f"  [{'pass' if ok else 'FAIL'}] {group}: {name} = {value:.5g} ({bound})")
+
+    def measure(group, name, value, note, reference, source):
+        """A figure reported without an acceptance bound (not counted as a check)."""
+        measurements.append({"group": group, "measurement": name, "value": value,
+                             "note": note, "reference": reference, "source": source})
+        progress(f"  [measured] {group}: {name} = {value:.5g} ({note})")
 
     # Sod, SPH and grid
     sod_src = "exact Riemann solver (Toro 2009, ch. 4); Sod 1978"
@@ -361,9 +372,9 @@ def run_verify(out, level: str = "quick", progress=print) -> list[dict]:
                   m["l1_p_rel"] < 0.03, "exact profile", cj_src)
         if len(ns) > 1:
             orders = _order([res[n]["l1_p"] for n in ns], ns)
-            check(f"P1 wall ({code})", f"observed order of L1(p), n = {ns[0]}..{ns[-1]}",
-                  min(orders), "reported (instant release: partly self-similar)", True,
-                  "exact profile", cj_src)
+            measure(f"P1 wall ({code})", f"observed order of L1(p), n = {ns[0]}..{ns[-1]}",
+                    min(orders), "no bound: with instant release the error is partly "
+                    "self-similar (docs/method.md §3.4)", "exact profile", cj_src)
         pcurves[code] = res[ns[-1]]["profile"]
     m = p1_sph(lv["p1"][-1], "free", ("sph.variable_h=true",))
     check("P1 free surface (SPH, variable h)", f"p at x = 0, n = {lv['p1'][-1]}",
@@ -378,28 +389,67 @@ def run_verify(out, level: str = "quick", progress=print) -> list[dict]:
     for name, val, ref, tol, src in eos_checks():
         check("EOS", name, val, f"within {tol:.1%} of {ref:g}", abs(val / ref - 1) < tol,
               f"{ref:g}", src)
-    for U in lv["p2"]:
-        try:
-            a = p2_xstar(U, lv["p2_n"], code="sph")
-            b = p2_xstar(U, lv["p2_n"], code="grid")
-        except InstabilityError as exc:  # a failed run is a failed check, not a lost report
-            check("P2 SPH vs grid (I&G LX-17)", f"run at U = {U:g} km/s, n = {lv['p2_n']}",
-                  float("nan"), f"completes ({exc})", False, "-", "-")
-            continue
-        ratio = a["xstar"] / b["xstar"]
-        check("P2 SPH vs grid (I&G LX-17)", f"x* SPH / x* grid at U = {U:g} km/s, "
-              f"n = {lv['p2_n']}", ratio, "within 15 %", abs(ratio - 1) < 0.15,
-              f"grid x* = {b['xstar']:.3f} mm", "1D Lagrangian code, same EOS and kinetics")
+    _p2_block(lv, check, measure)
     wall = time.perf_counter() - t_start
     with (out / "checks.csv").open("w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(checks[0]))
         w.writeheader()
         w.writerows(checks)
-    _report(out, level, checks, figs, wall)
+    with (out / "measurements.csv").open("w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=["group", "measurement", "value", "note", "reference",
+                                          "source"])
+        w.writeheader()
+        w.writerows(measurements)
+    _report(out, level, checks, measurements, figs, wall)
     return checks
 
 
-def _report(out, level, checks, figs, wall) -> None:
+def _p2_block(lv, check, measure) -> None:
+    """Problem 2, SPH against the 1D grid code (same deck, EOS and kinetics): x* at each
+    screen velocity and resolution; the ratio checked at the level's n (``p2_n``), and with
+    three resolutions the convergence of each code and of their difference checked and its
+    observed order measured."""
+    grid_src = "1D Lagrangian code, same EOS and kinetics"
+    ns = list(lv["p2_ns"])
+    bound = lv["p2_bound"]
+    for label, material in lv["p2_kinetics"]:
+        group = f"P2 SPH vs grid ({label})"
+        for U in lv["p2"]:
+            xs: dict[str, dict[int, float]] = {"sph": {}, "grid": {}}
+            for n in ns:
+                for code in ("sph", "grid"):
+                    try:
+                        xs[code][n] = p2_xstar(U, n, material=material, code=code)["xstar"]
+                    except InstabilityError as exc:  # a failed run is a failed check
+                        check(group, f"{code} run at U = {U:g} km/s, n = {n}", float("nan"),
+                              f"completes ({exc})", False, "-", "-")
+                        xs[code][n] = float("nan")
+            n0 = lv["p2_n"]
+            ratio = xs["sph"][n0] / xs["grid"][n0]
+            check(group, f"x* SPH / x* grid at U = {U:g} km/s, n = {n0}", ratio,
+                  f"within {bound:.0%}", abs(ratio - 1) < bound,
+                  f"grid x* = {xs['grid'][n0]:.3f} mm", grid_src)
+            if len(ns) < 3:
+                continue
+            for code in ("sph", "grid"):
+                d1 = abs(xs[code][ns[1]] - xs[code][ns[0]])
+                d2 = abs(xs[code][ns[2]] - xs[code][ns[1]])
+                check(group, f"{code} x* converges at U = {U:g} km/s, n = {ns[0]}..{ns[-1]}",
+                      d2 / d1 if d1 > 0 else float("nan"),
+                      "< 1 (|x*(4n) - x*(2n)| / |x*(2n) - x*(n)|)", d2 < d1,
+                      "its own finer runs", grid_src)
+                if d1 > 0 and d2 > 0:
+                    measure(group, f"observed order of {code} x* at U = {U:g} km/s",
+                            float(np.log(d1 / d2) / np.log(ns[2] / ns[1])),
+                            f"x* = {', '.join(f'{xs[code][n]:.3f}' for n in ns)} mm at "
+                            f"n = {', '.join(map(str, ns))}", "its own finer runs", grid_src)
+            gaps = [abs(xs["sph"][n] - xs["grid"][n]) for n in ns]
+            check(group, f"|x* SPH - x* grid| falls with n at U = {U:g} km/s", gaps[-1] / gaps[0]
+                  if gaps[0] > 0 else float("nan"), f"< 1 (n = {ns[-1]} against n = {ns[0]})",
+                  gaps[-1] < gaps[0], "1D grid code", grid_src)
+
+
+def _report(out, level, checks, measurements, figs, wall) -> None:
     npass = sum(c["pass"] for c in checks)
     lines = [f"# detsph verification report ({level})", "",
              f"detsph {__version__}; {npass} of {len(checks)} checks pass; wall time "
@@ -412,6 +462,15 @@ def _report(out, level, checks, figs, wall) -> None:
         lines.append(f"| {c['group']} | {c['check']} | {c['value']:.5g} | {c['bound']} | "
                      f"{'pass' if c['pass'] else '**FAIL**'} | {c['reference']} | "
                      f"{c['source']} |")
+    if measurements:
+        lines += ["", "## Measurements (reported, not checks)", "",
+                  "Figures the report states without an acceptance bound; they are not counted "
+                  "among the checks.", "",
+                  "| group | measurement | value | note | reference | source |",
+                  "|---|---|---|---|---|---|"]
+        for m in measurements:
+            lines.append(f"| {m['group']} | {m['measurement']} | {m['value']:.5g} | "
+                         f"{m['note']} | {m['reference']} | {m['source']} |")
     lines.append("")
     for f in figs:
         lines.append(f"![{f}]({f})")
