@@ -22,6 +22,7 @@ from .analysis.render import (  # noqa: E402
     pixels_for,
     render,
 )
+from .analysis.tracers import cumulative  # noqa: E402
 from .errors import DeckError  # noqa: E402
 
 try:  # optional: a bundled ffmpeg for .mp4 movies (the ``movie`` extra)
@@ -332,11 +333,11 @@ def front_histories(hists: dict, path: Path, title: str) -> Path:
 
 
 def tracer_comparison(tables: dict, depths, results: dict, path: Path, profile_path: Path,
-                      title: str, cumulative) -> tuple[Path, Path]:
+                      title: str) -> tuple[Path, Path]:
     """Two figures comparing codes (label -> tracer table of ``analysis.tracers``):
     ``path``: per depth (columns), p, rho_r, F = 1 - W and the burned fraction the ignition and
-    growth terms gave (``cumulative``), against the time since the tracer's shock arrival
-    (p first above 1 GPa); ``profile_path``: p, rho and F along x at one time
+    growth terms gave (``analysis.tracers.cumulative``), against the time since the tracer's
+    shock arrival (p first above 1 GPa); ``profile_path``: p, rho and F along x at one time
     (``results[label]["profile"]``: columns x, p, rho, F)."""
     styles = {"grid": ("k", "-"), "sph": ("C3", "-")}
     fig, axes = plt.subplots(4, len(depths), figsize=(3.3 * len(depths), 9.5), squeeze=False,

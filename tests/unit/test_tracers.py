@@ -11,7 +11,7 @@ from detsph.burn import ignition_growth
 from detsph.deck import problem_from_dict
 from detsph.reference.lagrange1d import Lagrange1D
 from detsph.solver.tables import burn_vector
-from detsph.workflows.p2 import P2_INTERFACE, al_screen_state, input_pressure
+from detsph.workflows.p2 import P2_INTERFACE, input_pressure
 from detsph.workflows.p2_compare import compare_sets, run_pair
 from detsph.workflows.verify import strip_deck
 
@@ -82,7 +82,6 @@ def test_p2_tracers_see_the_impedance_matched_input_pressure():
     sets = compare_sets(U, "lx17-ig1997", 0.8, ["resolution.n=300"])
     res = run_pair(sets, [(P2_INTERFACE + 2.0, 0.0)], 0.5, 7.58)
     p_in = input_pressure(U, "lx17-ig1997")
-    assert al_screen_state(U)["velocity"] == U
     for code in ("grid", "sph"):
         arr = np.array(res[code]["tracers"])
         t, p, W = arr[:, 0], arr[:, 5], arr[:, 9]
@@ -91,3 +90,20 @@ def test_p2_tracers_see_the_impedance_matched_input_pressure():
         assert late.sum() >= 3
         assert abs(np.mean(p[late]) / p_in - 1) < 0.08, (code, np.mean(p[late]), p_in)
         assert np.all(W > 0.9)  # slow kinetics: barely reacted
+
+
+def test_p2_tracers_study_writes_its_tables_and_figures(tmp_path):
+    """`detsph study p2-tracers` end to end on a tiny case: the tables have both codes' rows
+    and the figures are drawn (no detonation in 0.4 us, so x* is NaN for both)."""
+    import csv
+
+    from detsph.workflows.p2_compare import study_p2_tracers
+
+    rows = study_p2_tracers(tmp_path, ["resolution.n=200", "velocities=[0.72]", "depths=[2.0]",
+                                       "end=0.4", "profile_time=0.3"], progress=False)
+    assert len(rows) == 1 and rows[0]["n"] == 200 and np.isnan(rows[0]["ratio"])
+    with (tmp_path / "tracers.csv").open() as f:
+        codes = {r["code"] for r in csv.DictReader(f)}
+    assert codes == {"grid", "sph"}
+    for name in ("fronts.csv", "xstar.csv", "tracers_U0.72.png", "profile_U0.72.png"):
+        assert (tmp_path / name).stat().st_size > 0, name

@@ -15,9 +15,7 @@ kinetics driver integrates; between kinetics sub-steps they are what the driver 
 
 from __future__ import annotations
 
-import csv
 import math
-from pathlib import Path
 
 import numpy as np
 
@@ -31,12 +29,11 @@ COLUMNS = ("t_us", "tracer", "x0_mm", "x_mm", "u_kms", "p_GPa", "rho", "rho_r", 
 class Tracers:
     """Records the state of a few material points over a run (see the module docstring).
 
-    ``points``: initial positions (x, y) in mm (the grid ignores y).  Build one with
-    :meth:`in_particles` or :meth:`in_grid`, then call :meth:`sample` with the current time
-    and state (``sample_sph(sim)``, ``sample_grid(grid)``); :attr:`rows` holds the samples."""
+    Build one with :meth:`in_particles` or :meth:`in_grid` from initial positions (x, y) in mm
+    (the grid ignores y), then call :meth:`sample_sph` or :meth:`sample_grid` with the current
+    state; :attr:`rows` holds the samples (``COLUMNS``), :meth:`table` gives them as columns."""
 
-    def __init__(self, points, index: np.ndarray, x0: np.ndarray, tables):
-        self.points = np.asarray(points, float).reshape(-1, 2)
+    def __init__(self, index: np.ndarray, x0: np.ndarray, tables):
         self.index = np.asarray(index, np.int64)  # particle ids or grid cell indices
         self.x0 = np.asarray(x0, float)
         self.tables = tables
@@ -52,7 +49,7 @@ class Tracers:
             k = int(np.argmin(np.sum((particles.x - q) ** 2, axis=1)))
             ids.append(int(particles.id[k]))
             x0.append(float(particles.x[k, 0]))
-        return cls(pts, np.array(ids), np.array(x0), tables)
+        return cls(np.array(ids), np.array(x0), tables)
 
     @classmethod
     def in_grid(cls, grid, points) -> Tracers:
@@ -60,7 +57,7 @@ class Tracers:
         pts = np.asarray(points, float).reshape(-1, 2)
         xc = 0.5 * (grid.xn[1:] + grid.xn[:-1])
         idx = np.array([int(np.argmin(np.abs(xc - q[0]))) for q in pts])
-        return cls(pts, idx, xc[idx], grid.tables)
+        return cls(idx, xc[idx], grid.tables)
 
     # ------------------------------------------------------------------ sampling
     def _record(self, t, mat, x, u, p, rho, e, W, phi, p_front, t_shock):
@@ -100,18 +97,13 @@ class Tracers:
     # ------------------------------------------------------------------ results
     def table(self) -> dict[str, np.ndarray]:
         """The samples as columns (``COLUMNS``)."""
-        arr = np.array(self.rows, float).reshape(-1, len(COLUMNS))
-        return {c: arr[:, k] for k, c in enumerate(COLUMNS)}
+        return columns(self.rows)
 
-    def write_csv(self, path: Path, code: str = "") -> Path:
-        """Write the samples as CSV (a ``code`` column first when given)."""
-        path = Path(path)
-        with path.open("w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow((["code"] if code else []) + list(COLUMNS))
-            for r in self.rows:
-                w.writerow(([code] if code else []) + [f"{v:.9g}" for v in r])
-        return path
+
+def columns(rows) -> dict[str, np.ndarray]:
+    """Tracer rows (tuples in ``COLUMNS`` order) as named columns."""
+    arr = np.array(rows, float).reshape(-1, len(COLUMNS))
+    return {c: arr[:, k] for k, c in enumerate(COLUMNS)}
 
 
 def cumulative(t: np.ndarray, f: np.ndarray) -> np.ndarray:

@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from ..analysis.popplot import front_trajectory, run_distance
-from ..analysis.tracers import COLUMNS, Tracers, cumulative
+from ..analysis.tracers import COLUMNS, Tracers, columns
 from ..deck import apply_overrides, load_deck
 from ..materials import get as get_material
 from ..plots import tracer_comparison
@@ -60,12 +60,13 @@ def run_pair(sets: list[str], points, profile_time: float, d_cj: float) -> dict:
     ``profile_time`` (a task of ``workflows.executor``)."""
     prob = load_deck("p2", sets)
     dx = prob.domain.dx
-    out: dict = {}
-    # grid: sampled at the output times (EVERY)
+    out: dict = {"n": round((prob.domain.x[1] - prob.domain.x[0]) / dx)}
+    times = [t for t in prob.output.times if t > 1e-12]
+    # grid: the tracers every GRID_EVERY, the fronts at the output times (EVERY)
     g = Lagrange1D(prob)
     tg = Tracers.in_grid(g, points)
     snaps = []
-    for t in [t for t in prob.output.times if t > 1e-12]:
+    for t in times:
         while g.t < t - 1e-12:
             g.advance_to(min(t, g.t + GRID_EVERY))
             tg.sample_grid(g)
@@ -75,7 +76,6 @@ def run_pair(sets: list[str], points, profile_time: float, d_cj: float) -> dict:
     sim = Simulation(prob)
     ts = Tracers.in_particles(sim.particles, points, sim.tables)
     ssnaps = []
-    times = [t for t in prob.output.times if t > 1e-12]
 
     def monitor(s):  # after every step: the tracers; the fronts at the output times
         ts.sample_sph(s)
@@ -101,7 +101,7 @@ def _summary(tr: Tracers, snaps, dx: float, profile_time: float, d_cj: float) ->
     rd = run_distance(t, x, P2_INTERFACE, d_cj)
     s = min(snaps, key=lambda q: abs(q.t - profile_time))
     o = np.argsort(s.x[:, 0])
-    return {"tracers": tr.rows, "x0": tr.x0, "front": np.column_stack([t, x]),
+    return {"tracers": tr.rows, "front": np.column_stack([t, x]),
             "xstar": rd.xstar, "tstar": rd.tstar,
             "profile": np.column_stack([s.x[o, 0], s.p[o], s.rho[o], 1.0 - s.W[o]]),
             "profile_t": s.t}
@@ -141,23 +141,18 @@ def study_p2_tracers(out: Path, overrides: list[str] | None = None, progress: bo
                     wt.writerow([U, code, *(f"{v:.9g}" for v in r)])
                 for t, x in res[code]["front"]:
                     wf.writerow([U, code, f"{t:.6g}", f"{x:.6g}"])
-            prob = load_deck("p2", compare_sets(U, material, float(opts["end"]), deck_sets))
-            n = round((prob.domain.x[1] - prob.domain.x[0]) / prob.domain.dx)
+            n = res["n"]
             rows.append({"U_kms": U, "n": n, "xstar_grid_mm": res["grid"]["xstar"],
                          "xstar_sph_mm": res["sph"]["xstar"],
                          "ratio": res["sph"]["xstar"] / res["grid"]["xstar"]})
-            tables = {code: _columns(res[code]["tracers"]) for code in ("grid", "sph")}
-            tracer_comparison(tables, depths, res, out / f"tracers_U{U:g}.png",
+            tables = {code: columns(res[code]["tracers"]) for code in ("grid", "sph")}
+            tracer_comparison(tables, depths, {code: res[code] for code in ("grid", "sph")},
+                              out / f"tracers_U{U:g}.png",
                               out / f"profile_U{U:g}.png",
-                              f"Problem 2, U = {U:g} km/s, n = {n}, {material}",
-                              cumulative)
+                              f"Problem 2, U = {U:g} km/s, n = {n}, {material}")
     with (out / "xstar.csv").open("w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
     return rows
 
-
-def _columns(rows) -> dict[str, np.ndarray]:
-    arr = np.array(rows, float).reshape(-1, len(COLUMNS))
-    return {c: arr[:, k] for k, c in enumerate(COLUMNS)}
