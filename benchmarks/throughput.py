@@ -21,7 +21,18 @@ machine, two threads, issue 12): inert >= 5e6 updates/s, reacting >= 2.5e6, two 
 measured in one run.
 
     python benchmarks/throughput.py [--case inert reacting] [--side 450] [--steps 30]
-                                    [--threads 1 2]
+                                    [--threads 1 2] [--device cpu gpu]
+
+``--device gpu`` times the GPU backend (``detsph.gpu``; ``pip install ".[gpu]"``) on the same
+decks, once per side, and prints its ratio to the CPU figure of the largest thread count at the
+same side when both ran.  Issue 13's measurement, on a machine with a GPU (target: inert
+>= 1e8 particle-updates/s on one H100 at 1e6 and 4e6 particles):
+
+    python benchmarks/throughput.py --device cpu gpu --threads 2 --side 1000 2000 --steps 20
+
+On the GPU the profile's shares are host time between the stages' marks: kernel launches are
+asynchronous and the reductions (the dt votes, the list's drift test) are where the host waits,
+so the shares there say where the waits fall, not what each kernel costs.
 """
 
 from __future__ import annotations
@@ -39,9 +50,10 @@ from detsph.solver.timing import PARTS, StageClock
 BOOSTER_MM = 2.0
 
 
-def deck(side: int, case: str = "inert") -> dict:
+def deck(side: int, case: str = "inert", device: str = "cpu") -> dict:
     """The benchmark deck: ``side`` particles along each side of a 45 mm square."""
     base = {
+        "run": {"device": device},
         "problem": {"name": f"throughput_{case}"},
         "time": {"end": "100 us"},
         "resolution": {"n": side},
@@ -72,6 +84,7 @@ def deck(side: int, case: str = "inert") -> dict:
 
 def _shocked_tatb(sim: Simulation) -> int:
     """Number of sample (TATB) particles the shock has reached."""
+    sim.stepper.sync()
     p = sim.particles
     sample = sim.material_names.index("sample")
     return int(((p.material == sample) & (p.p > 1.0)).sum())
@@ -82,11 +95,11 @@ def _substeps(sim: Simulation) -> int:
     return sum(getattr(s, "substeps", 0) for s in sim.stepper.stages)
 
 
-def measure(side: int, steps: int, warmup: int, case: str):
+def measure(side: int, steps: int, warmup: int, case: str, device: str = "cpu"):
     """(particles, updates/s, {part: seconds}, wall seconds, kinetics sub-steps a step) of
     ``steps`` steps after the warm-up (compilation; for ``reacting`` also until the shock is
     in the TATB)."""
-    sim = Simulation(problem_from_dict(deck(side, case)))
+    sim = Simulation(problem_from_dict(deck(side, case, device)))
     for _ in range(warmup):
         sim.advance(sim.problem.time.end)
     if case == "reacting":
@@ -103,33 +116,50 @@ def measure(side: int, steps: int, warmup: int, case: str):
             (_substeps(sim) - sub0) / steps)
 
 
+def _report(label, n, ups, parts, wall, subs, profile):
+    print(f"{label}: {n} particles, {ups:.3e} particle-updates/s"
+          + (f", {subs:.0f} kinetics sub-steps a step" if subs else ""))
+    if profile:
+        other = wall - sum(parts.values())
+        for k, v in (*parts.items(), ("other", other)):
+            if v > 0:
+                print(f"    {k:<11} {100 * v / wall:5.1f} %  {PARTS.get(k, 'glue')}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--case", nargs="+", choices=("inert", "reacting"),
                     default=["inert", "reacting"])
-    ap.add_argument("--side", type=int, default=450, help="particles along each side")
+    ap.add_argument("--side", type=int, nargs="+", default=[450],
+                    help="particles along each side (one run per side)")
     ap.add_argument("--steps", type=int, default=30)
     ap.add_argument("--warmup", type=int, default=20)
     ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
+    ap.add_argument("--device", nargs="+", choices=("cpu", "gpu"), default=["cpu"])
     ap.add_argument("--no-profile", action="store_true", help="print the rates only")
     a = ap.parse_args()
     for case in a.case:
-        rate = {}
-        for nt in a.threads:
-            numba.set_num_threads(min(nt, numba.config.NUMBA_NUM_THREADS))
-            n, ups, parts, wall, subs = measure(a.side, a.steps, a.warmup, case)
-            rate[nt] = ups
-            print(f"{case} threads {nt}: {n} particles, {ups:.3e} particle-updates/s"
-                  + (f", {subs:.0f} kinetics sub-steps a step" if subs else ""))
-            if not a.no_profile:
-                other = wall - sum(parts.values())
-                for k, v in (*parts.items(), ("other", other)):
-                    if v > 0:
-                        print(f"    {k:<11} {100 * v / wall:5.1f} %  {PARTS.get(k, 'glue')}")
-        if 1 in rate and len(rate) > 1:
-            for nt in sorted(rate):
-                if nt != 1:
-                    print(f"{case}: {nt} threads / 1 thread = {rate[nt] / rate[1]:.2f}")
+        for side in a.side:
+            rate = {}
+            if "cpu" in a.device:
+                for nt in a.threads:
+                    numba.set_num_threads(min(nt, numba.config.NUMBA_NUM_THREADS))
+                    n, ups, parts, wall, subs = measure(side, a.steps, a.warmup, case)
+                    rate[nt] = ups
+                    _report(f"{case} threads {nt}", n, ups, parts, wall, subs,
+                            not a.no_profile)
+                if 1 in rate and len(rate) > 1:
+                    for nt in sorted(rate):
+                        if nt != 1:
+                            print(f"{case}: {nt} threads / 1 thread = "
+                                  f"{rate[nt] / rate[1]:.2f}")
+            if "gpu" in a.device:
+                n, ups, parts, wall, subs = measure(side, a.steps, a.warmup, case, "gpu")
+                _report(f"{case} gpu", n, ups, parts, wall, subs, not a.no_profile)
+                if rate:
+                    nt = max(rate)
+                    print(f"{case}: gpu / cpu {nt} threads = {ups / rate[nt]:.1f} "
+                          f"({n} particles)")
 
 
 if __name__ == "__main__":

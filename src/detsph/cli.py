@@ -36,9 +36,10 @@ import numpy as np
 from . import materials
 from .analysis.render import FIELD_LABELS
 from .deck import load_deck
-from .errors import DeckError, InstabilityError, VariantError
+from .errors import DeckError, DeviceError, InstabilityError, VariantError
 from .io import read_run
 from .plots import LENGTH_SCALE, field_map, field_movie
+from .problem import DEVICES
 from .solver.simulation import RunInterrupted, Simulation
 from .workflows.calibrate import calibrate_mk, format_result
 from .workflows.executor import Executor, stderr_log
@@ -52,10 +53,11 @@ def _threads(n: int | None) -> None:
 
 
 def cmd_run(a) -> int:
-    prob = load_deck(a.deck, a.set)
+    sets = [*a.set, f"run.device={json.dumps(a.device)}"] if a.device else a.set
+    prob = load_deck(a.deck, sets)
     sim = Simulation(prob)
-    print(f"detsph: {prob.title}: {sim.particles.n} particles, t_end = {prob.time.end} us, "
-          f"output -> {a.out}", file=sys.stderr)
+    print(f"detsph: {prob.title}: {sim.particles.n} particles on the {prob.run.device}, "
+          f"t_end = {prob.time.end} us, output -> {a.out}", file=sys.stderr)
     res = sim.run(a.out, progress=not a.quiet, overwrite=a.overwrite, restart=a.restart,
                   checkpoint_every=a.checkpoint_every)
     if a.quiet:  # otherwise the progress reporter has printed this summary
@@ -226,6 +228,9 @@ def parser() -> argparse.ArgumentParser:
     r.add_argument("--checkpoint-every", type=float, default=600.0, metavar="SECONDS",
                    help="wall-clock seconds between checkpoints (default 600)")
     r.add_argument("--quiet", action="store_true", help="no progress line")
+    r.add_argument("--device", choices=DEVICES,
+                   help="where the steps run: cpu (default) or gpu (one NVIDIA GPU; needs "
+                   "pip install \"detsph[gpu]\"); the same as --set run.device=...")
     r.set_defaults(func=cmd_run)
     s = sub.add_parser("study", help="run a problem's study (p1 ... p6, gap)")
     s.add_argument("problem")
@@ -328,7 +333,7 @@ def main(argv: list[str] | None = None) -> int:
     _threads(a.threads)
     try:
         return a.func(a)
-    except (DeckError, FileNotFoundError, FileExistsError) as exc:
+    except (DeckError, DeviceError, FileNotFoundError, FileExistsError) as exc:
         print(f"detsph: error: {exc}", file=sys.stderr)
         return 2
     except InstabilityError as exc:

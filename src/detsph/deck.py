@@ -27,6 +27,8 @@ A deck (see ``problems/*.toml``) has the sections
     [burn]        lighting = "huygens" (default: shortest paths inside the explosives by fast
                   marching, docs/method.md §3) | "straight" (straight-line distances);
                   fmm_refine (odd; fast-marching grid spacing dx / fmm_refine, default 3)
+    [run]         device = "cpu" (default) | "gpu" (one NVIDIA GPU, ``detsph.gpu``; the same
+                  physics, needs ``pip install "detsph[gpu]"``)
 
 Every dimensional number carries a unit ("6 cm", "3 us"); lengths may be in cm as the paper
 writes them.  Errors are :class:`DeckError` with the file, the line, the key path, the value and
@@ -49,6 +51,7 @@ from .problem import (
     BOUNDARY_TYPES,
     CONTINUITY_FORMS,
     DETONATOR_TYPES,
+    DEVICES,
     ENERGY_FORMS,
     INITIAL_DENSITY,
     LIGHTING_METHODS,
@@ -62,6 +65,7 @@ from .problem import (
     OutputSpec,
     Problem,
     Region,
+    RunSpec,
     SPHSpec,
     TimeSpec,
     default_of,
@@ -163,7 +167,7 @@ def problem_from_dict(deck: dict, source: str = "<deck>", text: str = "") -> Pro
     """Validate a deck dictionary (see the module docstring) into a :class:`Problem`."""
     ctx = Where(source, text)
     sections = ("problem", "time", "resolution", "domain", "boundary", "sph", "output",
-                "materials", "regions", "detonators", "burn")
+                "materials", "regions", "detonators", "burn", "run")
     check_keys(ctx, deck, sections, [])
 
     pt = deck.get("problem", {})
@@ -354,9 +358,14 @@ def problem_from_dict(deck: dict, source: str = "<deck>", text: str = "") -> Pro
         raise ctx.error(["burn", "fmm_refine"], f"= {lighting.refine}: must be odd (the "
                         "fast-marching nodes then include the particle positions)")
 
+    rn = deck.get("run", {})
+    check_keys(ctx, rn, ("device",), ["run"])
+    run = RunSpec(device=choice(ctx, rn, "device", DEVICES, ["run"],
+                                default_of(RunSpec, "device")))
+
     return Problem(name=name, title=str(pt.get("title", name)), time=time, domain=domain,
                    boundary=boundary, sph=sph, output=output, materials=mats, regions=regions,
-                   detonators=dets, deck=deck, source=source, lighting=lighting)
+                   detonators=dets, deck=deck, source=source, lighting=lighting, run=run)
 
 
 REGION_KEYS = {

@@ -16,3 +16,8 @@ class VariantError(RuntimeError):
     def __init__(self, variant: str, cause: BaseException):
         self.variant, self.cause = variant, cause
         super().__init__(f"variant '{variant}' failed: {type(cause).__name__}: {cause}")
+
+
+class DeviceError(RuntimeError):
+    """The compute device asked for cannot be used (``run.device = "gpu"`` without a usable
+    GPU or without the GPU packages): names what is missing and how to get it."""

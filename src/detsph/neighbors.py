@@ -125,7 +125,12 @@ def _bounds(x, h):
 
 def grid(x: np.ndarray, h: np.ndarray, skin: float) -> Grid:
     """The grid covering all of ``x`` (real and ghosts) for the range 2 max(h) + skin."""
-    x0, y0, x1, y1, hm = _bounds(x, h)
+    return grid_of_bounds(*_bounds(x, h), skin)
+
+
+def grid_of_bounds(x0: float, y0: float, x1: float, y1: float, hm: float, skin: float) -> Grid:
+    """``grid`` from the bounding box and the largest h (the GPU backend reduces them on the
+    device)."""
     cell = SUPPORT * hm + skin
     lo_x, lo_y = x0 - 1e-9 * cell, y0 - 1e-9 * cell
     return Grid(lo_x, lo_y, cell, max(int((x1 - lo_x) / cell) + 1, 1),

@@ -132,6 +132,18 @@ class LightingSpec:
     refine: int = 3
 
 
+#: the compute devices of ``[run] device`` (the GPU backend: ``detsph.gpu``)
+DEVICES = ("cpu", "gpu")
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """[run]: where the time steps run, ``cpu`` (Numba threads) or ``gpu`` (one NVIDIA GPU
+    through numba-cuda, ``detsph.gpu``; the same physics functions, docs/architecture.md)."""
+
+    device: str = "cpu"
+
+
 @dataclass(frozen=True)
 class OutputSpec:
     """[output]: the snapshot times (us), sorted, the end time included."""
@@ -196,6 +208,7 @@ class Problem:
     deck: dict = field(repr=False, compare=False)
     source: str = "<deck>"
     lighting: LightingSpec = field(default_factory=LightingSpec)
+    run: RunSpec = field(default_factory=RunSpec)
 
     def resolved_deck(self) -> dict:
         """The deck as run: overrides applied and every material written out in full (a

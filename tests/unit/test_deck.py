@@ -67,6 +67,8 @@ BAD = [
     (["regions.0.x=['3 cm', '3 cm']"], r"\[regions.0.x\].*need min < max"),
     (["domain.x=['0 cm']"], r"\[domain.x\].*expected a list of two length values"),
     (["sph.energy=pv"], r"\[sph.energy\].*expected one of paper, pdv"),
+    (["run.device=tpu"], r"\[run.device\] = 'tpu': expected one of cpu, gpu"),
+    (["run.threads=2"], r"\[run.threads\] unknown key"),
     # "²".isdigit() is true but it is no index (found by the hypothesis test)
     (["problem.²=1"], r"\[problem.²\] unknown key"),
     (["regions.²=1"], r"'²' is not an index"),
@@ -77,6 +79,11 @@ BAD = [
 def test_bad_input_gives_deck_error(sets, pattern):
     with pytest.raises(DeckError, match=pattern):
         load_deck(P1, sets)
+
+
+def test_run_device_defaults_to_the_cpu():
+    assert load_deck(P1).run.device == "cpu"
+    assert load_deck(P1, ['run.device="gpu"']).run.device == "gpu"
 
 
 def test_error_names_file_and_line():

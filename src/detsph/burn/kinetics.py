@@ -51,11 +51,63 @@ def reactant_density(rho, W, phi):
     return W * rho / phi
 
 
+@njit(inline="always")
+def react_one(i, t1, dt, mat, bkind, bpar, q, kind, par, pmin, rho, e, W, aux, p, c, p_front,
+              t_shock, drho, mass, hlen, dw_max, rate_out):
+    """The kinetics of particle i over [t1 - dt, t1], in place (sub-cycled, the mixture EOS
+    re-solved each sub-step).  Returns (chemical energy released, failed mixture solves,
+    sub-steps).  The one per-particle body of ``react`` (CPU) and of the GPU backend's
+    kernel (``detsph.gpu.kernels``)."""
+    k = mat[i]
+    bk = bkind[k]
+    rate_out[i] = 0.0
+    fails = 0
+    subs = 0
+    rel = 0.0
+    if bk < IGNITION_GROWTH:
+        return rel, fails, subs
+    if bk == MK:
+        window = mk.RISE_H * hlen[i] / c[i] if c[i] > 0.0 else 0.0
+        p_front[i], t_shock[i] = mk.memory(p[i], drho[i], t1, p_front[i], t_shock[i],
+                                           bpar[k], window)
+    if W[i] <= 0.0:
+        return rel, fails, subs
+    ts = t1 - t_shock[i] if math.isfinite(t_shock[i]) else -1.0
+    left = dt
+    r = 0.0
+    for _ in range(100000):
+        if left <= 0.0 or W[i] <= 0.0:
+            break
+        rho_r = reactant_density(rho[i], W[i], aux[i, 0])
+        r = rate(bk, bpar[k], W[i], p[i], rho_r, p_front[i], ts)
+        if r >= 0.0:
+            r = 0.0
+            break
+        h = min(left, dw_max / -r)
+        dW = max(r * h, -W[i])
+        W[i] += dW
+        if W[i] < 1e-12:
+            dW -= W[i]
+            W[i] = 0.0
+        e[i] -= q[k] * dW
+        rel -= mass[i] * q[k] * dW
+        pi, ci, phi, er, ok = mixture.solve(par[k], pmin[k], rho[i], e[i], W[i],
+                                            aux[i, 0], aux[i, 1])
+        p[i], c[i], aux[i, 0], aux[i, 1] = pi, ci, phi, er
+        if not ok:
+            fails += 1
+        left -= h
+        subs += 1
+    rate_out[i] = -r
+    return rel, fails, subs
+
+
 @njit(parallel=True)
 def react(n, t, dt, mat, bkind, bpar, q, kind, par, pmin, rho, e, W, aux, p, c, p_front,
           t_shock, drho, mass, hlen, dw_max, rate_out):
-    """Advance the kinetics of the first n particles over [t, t + dt].  ``hlen``: each
-    particle's resolution length (SPH h, the grid's cell), for the MK-R memory window.
+    """Advance the kinetics of the first n particles over [t, t + dt] (``react_one`` each).
+    ``hlen``: each particle's resolution length (SPH h, the grid's cell), for the MK-R memory
+    window.
 
     Returns (chemical energy released, failed mixture solves, sub-steps taken).
     ``rate_out[i]`` gets |dW/dt| at the end (for the burn time-step limiter).  The released
@@ -66,46 +118,11 @@ def react(n, t, dt, mat, bkind, bpar, q, kind, par, pmin, rho, e, W, aux, p, c, 
     subs = 0
     t1 = t + dt
     for i in prange(n):
-        k = mat[i]
-        bk = bkind[k]
-        rate_out[i] = 0.0
-        if bk < IGNITION_GROWTH:
-            continue
-        if bk == MK:
-            window = mk.RISE_H * hlen[i] / c[i] if c[i] > 0.0 else 0.0
-            p_front[i], t_shock[i] = mk.memory(p[i], drho[i], t1, p_front[i], t_shock[i],
-                                               bpar[k], window)
-        if W[i] <= 0.0:
-            continue
-        ts = t1 - t_shock[i] if math.isfinite(t_shock[i]) else -1.0
-        left = dt
-        r = 0.0
-        rel = 0.0
-        for _ in range(100000):
-            if left <= 0.0 or W[i] <= 0.0:
-                break
-            rho_r = reactant_density(rho[i], W[i], aux[i, 0])
-            r = rate(bk, bpar[k], W[i], p[i], rho_r, p_front[i], ts)
-            if r >= 0.0:
-                r = 0.0
-                break
-            h = min(left, dw_max / -r)
-            dW = max(r * h, -W[i])
-            W[i] += dW
-            if W[i] < 1e-12:
-                dW -= W[i]
-                W[i] = 0.0
-            e[i] -= q[k] * dW
-            rel -= mass[i] * q[k] * dW
-            pi, ci, phi, er, ok = mixture.solve(par[k], pmin[k], rho[i], e[i], W[i],
-                                                aux[i, 0], aux[i, 1])
-            p[i], c[i], aux[i, 0], aux[i, 1] = pi, ci, phi, er
-            if not ok:
-                fails += 1
-            left -= h
-            subs += 1
-        rate_out[i] = -r
+        rel, f, s = react_one(i, t1, dt, mat, bkind, bpar, q, kind, par, pmin, rho, e, W, aux,
+                              p, c, p_front, t_shock, drho, mass, hlen, dw_max, rate_out)
         dq[i] = rel
+        fails += f
+        subs += s
     return _ordered_sum(dq), fails, subs
 
 

@@ -38,27 +38,35 @@ NPAR_MAT = mixture.NPAR_MIX
 
 __all__ = ["ALL_KINDS", "JWL", "KINDS", "MG_TAIT", "MG_USUP", "MIXTURE", "MODULES", "NPAR",
            "NPAR_MAT", "POLYTROPIC", "energy_of", "mixture", "state", "temperature_of",
-           "update_state"]
+           "update_one", "update_state"]
+
+
+@njit(inline="always")
+def update_one(i, mat, kind, par, pmin, rho, e, W, aux, p, c):
+    """p[i], c[i] (and the mixture warm start aux[i]) of particle i from (rho, e, W); returns
+    1 if its mixture solve failed (and fell back), else 0.  The one per-particle body of
+    ``update_state`` (CPU) and of the GPU backend's kernel (``detsph.gpu.kernels``)."""
+    k = mat[i]
+    if kind[k] == MIXTURE:
+        pi, ci, phi, er, ok = mixture.solve(par[k], pmin[k], rho[i], e[i], W[i],
+                                            aux[i, 0], aux[i, 1])
+        aux[i, 0] = phi
+        aux[i, 1] = er
+        p[i] = pi
+        c[i] = ci
+        return 0 if ok else 1
+    p[i], c[i] = state(kind[k], par[k], pmin[k], rho[i], e[i])
+    return 0
 
 
 @njit(parallel=True)
 def update_state(n, mat, kind, par, pmin, rho, e, W, aux, p, c):
-    """p[i], c[i] from (rho[i], e[i], W[i]) for the first n particles, by material.
+    """p[i], c[i] from (rho[i], e[i], W[i]) for the first n particles, by material
+    (``update_one`` each).
 
     ``aux[i]`` is the mixture warm start (reactant volume fraction, reactant energy), updated
     in place.  Returns the number of mixture solves that failed (and fell back)."""
     fails = 0
     for i in prange(n):
-        k = mat[i]
-        if kind[k] == MIXTURE:
-            pi, ci, phi, er, ok = mixture.solve(par[k], pmin[k], rho[i], e[i], W[i],
-                                                aux[i, 0], aux[i, 1])
-            aux[i, 0] = phi
-            aux[i, 1] = er
-            if not ok:
-                fails += 1
-            p[i] = pi
-            c[i] = ci
-        else:
-            p[i], c[i] = state(kind[k], par[k], pmin[k], rho[i], e[i])
+        fails += update_one(i, mat, kind, par, pmin, rho, e, W, aux, p, c)
     return fails

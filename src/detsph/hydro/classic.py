@@ -69,6 +69,58 @@ def pack(n, x, v, rho, p, c, h, m, src, sign, off, rec):
 
 
 @njit(inline="always")
+def pair(dx, dy, r2, dvx, dvy, hi, hj, hii, hij, rhoi, rhoj, ci, cj, pri, prj, alpha, beta,
+         eta2):
+    """One interacting pair seen from i (dx = x_i - x_k, dv = U_i - U_k, r2 = |dx|^2 > 0):
+    (grad_i W_ik, U_ik . grad_i W_ik, q_ik, P_i/rho_i^2 + P_k/rho_k^2 + q_ik, mu_ik).  Seen
+    from k every value is the same bits, the gradient reversed; the one pair body of the CPU
+    loop (``rates``) and of the GPU backend (``detsph.gpu.kernels``)."""
+    rinv = 1.0 / math.sqrt(r2)
+    dw = dw_sym_inv(r2 * rinv, hii, hij) * rinv
+    gx = dw * dx
+    gy = dw * dy
+    vg = dvx * gx + dvy * gy
+    qv, mu = monaghan(dvx * dx + dvy * dy, r2, 0.5 * (hi + hj), rhoi, rhoj, ci, cj, alpha,
+                      beta, eta2)
+    return gx, gy, vg, qv, pri + prj + qv, mu
+
+
+@njit(inline="always")
+def pair_with(rec, j, xi, yi, vxi, vyi, hi, hii, rhoi, ci, pri, alpha, beta, eta2):
+    """Particle i (its record values) and record row j: (interacting, m_j, rho_j, P_j/rho_j^2
+    and the terms of ``pair``).  Not interacting beyond the support 2 max(h_i, h_j) or at zero
+    distance; the pair loops of both backends call this."""
+    dx = xi - rec[j, X]
+    dy = yi - rec[j, Y]
+    r2 = dx * dx + dy * dy
+    hj = rec[j, H]
+    rc = SUPPORT * max(hi, hj)
+    if r2 >= rc * rc or r2 == 0.0:
+        return False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    rhoj, prj, mj = rec[j, RHO], rec[j, PRHO2], rec[j, M]
+    gx, gy, vg, qv, pq, mu = pair(dx, dy, r2, vxi - rec[j, VX], vyi - rec[j, VY], hi, hj, hii,
+                                  rec[j, HINV], rhoi, rhoj, ci, rec[j, C], pri, prj, alpha,
+                                  beta, eta2)
+    return True, mj, rhoj, prj, gx, gy, vg, qv, pq, mu
+
+
+@njit(inline="always")
+def pair_rates(mk, rhok, pri, qv, pq, vg, volume_form, pdv_energy):
+    """What neighbour k (mass mk, density rhok) adds to particle i's density and energy
+    rates, eqs. (2) and (4) (or their options, ``rates``); the acceleration term is
+    mk pq grad_i W_ik."""
+    dr = mk * vg / rhok if volume_form else mk * vg
+    de = 0.5 * mk * (2.0 * pri + qv) * vg if pdv_energy else 0.5 * mk * pq * vg
+    return dr, de
+
+
+@njit(inline="always")
+def signal_speed(vx, vy, c, alpha, beta, mu_max):
+    """c_i + |U_i| + 1.2 (alpha c_i + beta max_k |mu_ik|), the CFL signal speed."""
+    return c + math.sqrt(vx * vx + vy * vy) + 1.2 * (alpha * c + beta * mu_max)
+
+
+@njit(inline="always")
 def _pairs_of(i, n, rec, offsets, nbr, alpha, beta, eta2, volume_form, pdv_energy, acc):
     """The pairs particle i lists (j > i: every pair once), added to both particles; a ghost
     (j >= n) only acts on i."""
@@ -82,34 +134,22 @@ def _pairs_of(i, n, rec, offsets, nbr, alpha, beta, eta2, volume_form, pdv_energ
     mui = acc[i, 4]
     for q in range(offsets[i], offsets[i + 1]):
         j = nbr[q]
-        dx = xi - rec[j, X]
-        dy = yi - rec[j, Y]
-        r2 = dx * dx + dy * dy
-        hj = rec[j, H]
-        rc = SUPPORT * max(hi, hj)
-        if r2 >= rc * rc or r2 == 0.0:
+        ok, mj, rhoj, prj, gx, gy, vg, qv, pq, mu = pair_with(rec, j, xi, yi, vxi, vyi, hi, hii,
+                                                              rhoi, ci, pri, alpha, beta, eta2)
+        if not ok:
             continue
-        rinv = 1.0 / math.sqrt(r2)
-        dw = dw_sym_inv(r2 * rinv, hii, rec[j, HINV]) * rinv
-        gx = dw * dx
-        gy = dw * dy
-        dvx = vxi - rec[j, VX]
-        dvy = vyi - rec[j, VY]
-        vg = dvx * gx + dvy * gy
-        rhoj, prj, mj = rec[j, RHO], rec[j, PRHO2], rec[j, M]
-        qv, mu = monaghan(dvx * dx + dvy * dy, r2, 0.5 * (hi + hj), rhoi, rhoj, ci, rec[j, C],
-                          alpha, beta, eta2)
-        pq = pri + prj + qv
-        sr += mj * vg / rhoj if volume_form else mj * vg
+        dr, de = pair_rates(mj, rhoj, pri, qv, pq, vg, volume_form, pdv_energy)
+        sr += dr
         ax -= mj * pq * gx
         ay -= mj * pq * gy
-        se += 0.5 * mj * (2.0 * pri + qv) * vg if pdv_energy else 0.5 * mj * pq * vg
+        se += de
         mui = max(mui, -mu)
         if j < n:
-            acc[j, 0] += mi * vg / rhoi if volume_form else mi * vg
+            dr, de = pair_rates(mi, rhoi, prj, qv, pq, vg, volume_form, pdv_energy)
+            acc[j, 0] += dr
             acc[j, 1] += mi * pq * gx
             acc[j, 2] += mi * pq * gy
-            acc[j, 3] += 0.5 * mi * (2.0 * prj + qv) * vg if pdv_energy else 0.5 * mi * pq * vg
+            acc[j, 3] += de
             acc[j, 4] = max(acc[j, 4], -mu)
     acc[i, 0] += sr
     acc[i, 1] += ax
@@ -148,8 +188,7 @@ def rates(n, rec, offsets, nbr, strips, alpha, beta, eta2, volume_form, pdv_ener
         dv[i, 0] = acc[i, 1]
         dv[i, 1] = acc[i, 2]
         de[i] = acc[i, 3]
-        vxi, vyi, ci = rec[i, VX], rec[i, VY], rec[i, C]
-        vsig[i] = ci + math.sqrt(vxi * vxi + vyi * vyi) + 1.2 * (alpha * ci + beta * acc[i, 4])
+        vsig[i] = signal_speed(rec[i, VX], rec[i, VY], rec[i, C], alpha, beta, acc[i, 4])
 
 
 @njit(parallel=True)

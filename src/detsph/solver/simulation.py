@@ -52,8 +52,8 @@ from ..particles import CHECKPOINT_FIELDS, Particles
 from ..problem import Problem
 from ..version import __version__
 from .balance import EnergyBalance
+from .devices import make_stepper
 from .progress import Progress
-from .stepper import Stepper
 from .tables import MaterialTables
 
 #: smallest time step, as a fraction of the end time, before the run is declared collapsed
@@ -116,7 +116,7 @@ class Simulation:
             problem.lighting, p.x, self.tables.speed[p.material], problem.detonators,
             spacing=p.h0 / problem.sph.h_factor, dx=dom.dx, box=(dom.x, dom.y),
             periodic=(bnd.left == "periodic", bnd.bottom == "periodic"))
-        self.stepper = Stepper(problem, p, self.tables)
+        self.stepper = make_stepper(problem, p, self.tables)
         if problem.sph.initial_density == "smoothed":
             self.stepper.smooth_initial_density()
         self.t = 0.0
@@ -167,21 +167,24 @@ class Simulation:
                            f"non-positive density or an energy below {ENERGY_FLOOR} kJ/g, e.g. "
                            f"rho = {p.rho[i]:.4g} g/cm3, e = {p.e[i]:.4g} kJ/g")
         margin = float(p.h0.max())
-        out = np.zeros(p.n, bool)
+        lo_lim, hi_lim = [-np.inf, -np.inf], [np.inf, np.inf]
         for axis, (lo, hi), (s_lo, s_hi) in ((0, dom.x, ("left", "right")),
                                              (1, dom.y, ("bottom", "top"))):
             if bnd.side(s_lo) in ("wall", "symmetry"):
-                out |= p.x[:, axis] < lo - margin
+                lo_lim[axis] = lo - margin
             if bnd.side(s_hi) in ("wall", "symmetry"):
-                out |= p.x[:, axis] > hi + margin
-        if out.any():
-            self._unstable(np.nonzero(out)[0][:20].tolist(),
-                           "particles crossed a rigid wall or symmetry plane")
+                hi_lim[axis] = hi + margin
+        if np.isfinite(lo_lim + hi_lim).any():
+            out = st.escaped(lo_lim, hi_lim)
+            if out.size:
+                self._unstable(out[:20].tolist(),
+                               "particles crossed a rigid wall or symmetry plane")
         if dt < DT_FLOOR * self.problem.time.end and self.t < self.problem.time.end:
             self._unstable([st.slowest()], f"the time step collapsed to {dt:.3g} us "
                            f"(limiter {self.limiter})")
 
     def _unstable(self, idx: list[int], what: str) -> None:
+        self.stepper.sync()
         p = self.particles
         i = idx[0]
         self._diagnostic_ids = idx
@@ -210,6 +213,7 @@ class Simulation:
     def checkpoint_state(self) -> tuple[dict, dict]:
         """Everything a restart needs: the checkpoint fields of ``particles.FIELDS``, the
         stepper's state, the clock, the energy balance and the counters."""
+        self.stepper.sync()
         p = self.particles
         arrays = {f"p/{k}": v for k, v in p.arrays(CHECKPOINT_FIELDS).items()}
         st_arrays, st_attrs = self.stepper.checkpoint()
@@ -261,6 +265,7 @@ class Simulation:
             "particles_per_material": {m: int(np.sum(self.particles.material == k))
                                        for k, m in enumerate(self.material_names)},
             "materials": self.material_names, "numba_threads": numba.get_num_threads(),
+            "device": self.stepper.device,
             "status": "running",
         }
         if restart:
@@ -291,6 +296,7 @@ class Simulation:
                     while self.t < t_out:
                         dt = self.advance(t_out)
                         if monitor is not None:
+                            self.stepper.sync()
                             monitor(self)
                         report.update(self.step_count, self.t, dt, self.limiter,
                                       self.energy_error)
@@ -303,9 +309,12 @@ class Simulation:
                             last_ckpt = now
                         if self._stop is not None:
                             raise RunInterrupted(self._stop, self.t, self.step_count)
-                    if stop_when is not None and stop_when(self):
-                        status = "stopped early"
-                        break
+                    if stop_when is not None:
+                        self.stepper.sync()
+                        if stop_when(self):
+                            status = "stopped early"
+                            break
+            self.stepper.sync()  # the particles current on the host for the caller
             if out is not None:
                 self._checkpoint_with_wall(out, wallclock.perf_counter() - start)
         except RunInterrupted as exc:
@@ -359,5 +368,6 @@ class Simulation:
                 signal.signal(s, h)
 
     def _snapshot(self, writer: SnapshotWriter) -> None:
+        self.stepper.sync()
         writer.write(self.t, self.step_count, self.particles.output_fields())
         self.n_snapshots = writer.n_written

@@ -49,6 +49,17 @@ LIMITERS = ("cfl", "force", "output", "burn")
 
 
 # ----------------------------------------------------------------------------- kernels
+# The per-particle bodies (``h_of``, ``advance_one``, ``limits_one``, ``sound``) are shared
+# with the GPU backend's kernels (``detsph.gpu.kernels``); the drivers below loop over them.
+@njit(inline="always")
+def h_of(h0, rho_ref, rho, variable, h_max):
+    """h = h0 min(h_max, max(1, (rho_ref / rho)^(1/2))) with variable h, else h0
+    (``smoothing_length``)."""
+    if variable:
+        return h0 * min(h_max, max(1.0, math.sqrt(rho_ref / rho)))
+    return h0
+
+
 @njit(parallel=True)
 def smoothing_length(n, h, h0, rho_ref, rho, variable, h_max):
     """h_i = h0_i min(h_max, max(1, (rho_ref_i / rho_i)^(1/2))) with variable h: it grows on
@@ -57,13 +68,28 @@ def smoothing_length(n, h, h0, rho_ref, rho, variable, h_max):
     beyond that the few particles of a rarefied tail would set the cell size of the whole
     neighbour search."""
     for i in prange(n):
-        if variable:
-            h[i] = h0[i] * min(h_max, max(1.0, math.sqrt(rho_ref[i] / rho[i])))
-        else:
-            h[i] = h0[i]
+        h[i] = h_of(h0[i], rho_ref[i], rho[i], variable, h_max)
 
 
 RHO_TORN = 1e-4
+
+
+@njit(inline="always")
+def advance_one(i, dt, x0, v0, rho0, e0, vx, dv, drho, de, x, v, rho, e, rho_ref, save):
+    """``advance`` for particle i."""
+    if save:
+        for a in range(2):
+            x0[i, a] = x[i, a]
+            v0[i, a] = v[i, a]
+        rho0[i] = rho[i]
+        e0[i] = e[i]
+    for a in range(2):
+        x[i, a] = x0[i, a] + dt * vx[i, a]
+        v[i, a] = v0[i, a] + dt * dv[i, a]
+    d = dt * drho[i]
+    rho[i] = rho0[i] + d if d > -0.5 * rho0[i] else \
+        max(rho0[i] * math.exp(d / rho0[i]), RHO_TORN * rho_ref[i])
+    e[i] = e0[i] + dt * de[i]
 
 
 @njit(parallel=True)
@@ -80,19 +106,15 @@ def advance(n, dt, x0, v0, rho0, e0, vx, dv, drho, de, x, v, rho, e, rho_ref, sa
     particle's density is kept above RHO_TORN = 1e-4 of its initial density ``rho_ref`` (it
     is void by then: its pressure is zero in every EOS)."""
     for i in prange(n):
-        if save:
-            for a in range(2):
-                x0[i, a] = x[i, a]
-                v0[i, a] = v[i, a]
-            rho0[i] = rho[i]
-            e0[i] = e[i]
-        for a in range(2):
-            x[i, a] = x0[i, a] + dt * vx[i, a]
-            v[i, a] = v0[i, a] + dt * dv[i, a]
-        d = dt * drho[i]
-        rho[i] = rho0[i] + d if d > -0.5 * rho0[i] else \
-            max(rho0[i] * math.exp(d / rho0[i]), RHO_TORN * rho_ref[i])
-        e[i] = e0[i] + dt * de[i]
+        advance_one(i, dt, x0, v0, rho0, e0, vx, dv, drho, de, x, v, rho, e, rho_ref, save)
+
+
+@njit(inline="always")
+def limits_one(h, vsig, ax, ay):
+    """(h / vsig, sqrt(h / |a|)) of one particle, inf where nothing limits."""
+    cfl = h / vsig if vsig > 0.0 else np.inf
+    a = math.sqrt(ax ** 2 + ay ** 2)
+    return cfl, math.sqrt(h / a) if a > 0.0 else np.inf
 
 
 @njit(parallel=True)
@@ -101,23 +123,26 @@ def step_limits(n, h, vsig, dv):
     cfl = np.inf
     force = np.inf
     for i in prange(n):
-        if vsig[i] > 0.0:
-            cfl = min(cfl, h[i] / vsig[i])
-        a = math.sqrt(dv[i, 0] ** 2 + dv[i, 1] ** 2)
-        if a > 0.0:
-            force = min(force, math.sqrt(h[i] / a))
+        c, f = limits_one(h[i], vsig[i], dv[i, 0], dv[i, 1])
+        cfl = min(cfl, c)
+        force = min(force, f)
     return cfl, force
+
+
+@njit(inline="always")
+def sound(x0, x1, rho, e, e_floor):
+    """Whether a particle's state is sound: finite position and energy, a finite positive
+    density, an energy not below e_floor."""
+    return (math.isfinite(x0) and math.isfinite(x1) and math.isfinite(e)
+            and math.isfinite(rho) and rho > 0.0 and e >= e_floor)
 
 
 @njit(parallel=True)
 def count_bad(n, x, rho, e, e_floor):
-    """Number of particles with a non-finite or non-positive density, a non-finite position
-    or energy, or an energy below e_floor."""
+    """Number of particles whose state is not ``sound``."""
     bad = 0
     for i in prange(n):
-        ok = (math.isfinite(x[i, 0]) and math.isfinite(x[i, 1]) and math.isfinite(e[i])
-              and math.isfinite(rho[i]) and rho[i] > 0.0 and e[i] >= e_floor)
-        if not ok:
+        if not sound(x[i, 0], x[i, 1], rho[i], e[i], e_floor):
             bad += 1
     return bad
 
@@ -190,6 +215,17 @@ class HydroStage(Stage, ABC):
     drho: np.ndarray
     vsig: np.ndarray
 
+    def _scheme(self) -> None:
+        """The scheme's settings from the problem (viscosity, the continuity and energy
+        forms, the Verlet skin, the time-step factors)."""
+        problem, p = self.state.problem, self.state.p
+        sph = problem.sph
+        self.alpha, self.beta, self.eta2 = sph.alpha, sph.beta, sph.eta2
+        self.volume_form = sph.continuity == "volume"
+        self.pdv_energy = sph.energy == "pdv"
+        self.skin = sph.skin * float(p.h0.max())
+        self.cfl, self.force_factor = problem.time.cfl, problem.time.force_factor
+
     @abstractmethod
     def neighbours(self, i: int) -> set[int]:
         """The real particles interacting with particle i."""
@@ -215,12 +251,7 @@ class ClassicHydro(HydroStage):
     def __init__(self, state: State):
         self.state = state
         problem, p = state.problem, state.p
-        sph = problem.sph
-        self.alpha, self.beta, self.eta2 = sph.alpha, sph.beta, sph.eta2
-        self.volume_form = sph.continuity == "volume"
-        self.pdv_energy = sph.energy == "pdv"
-        self.skin = sph.skin * float(p.h0.max())
-        self.cfl, self.force_factor = problem.time.cfl, problem.time.force_factor
+        self._scheme()
         self.ghosts = GhostMap(problem.domain, problem.boundary)
         n = p.n
         self.f0, self.f1 = Rates(n), Rates(n)
@@ -475,8 +506,12 @@ class Stepper:
     """Advances a problem's particles one step at a time through its stages.
 
     The public interface (all that ``solver.simulation`` uses): ``step``, ``energy``,
-    ``bad_particles``, ``slowest``, ``neighbours``, ``stats``, ``checkpoint`` / ``restore``
-    and ``smooth_initial_density``; ``limiter`` is the last step's limiter."""
+    ``bad_particles``, ``escaped``, ``slowest``, ``neighbours``, ``stats``, ``checkpoint`` /
+    ``restore``, ``smooth_initial_density`` and ``sync`` (the particle arrays current on the
+    host: a no-op here, a copy from the device on the GPU); ``limiter`` is the last step's
+    limiter and ``device`` says where the steps run."""
+
+    device = "cpu"
 
     def __init__(self, problem: Problem, particles: Particles,
                  tables: MaterialTables | None = None):
@@ -519,6 +554,17 @@ class Stepper:
         ok = (np.isfinite(p.x).all(axis=1) & np.isfinite(p.e) & np.isfinite(p.rho)
               & (p.rho > 0) & (p.e >= e_floor))
         return np.nonzero(~ok)[0]
+
+    def escaped(self, lo, hi) -> np.ndarray:
+        """Indices of the particles beyond the limits lo[axis] / hi[axis] (+-inf: none)."""
+        x = self.state.p.x
+        out = np.zeros(x.shape[0], bool)
+        for a in range(2):
+            out |= (x[:, a] < lo[a]) | (x[:, a] > hi[a])
+        return np.nonzero(out)[0]
+
+    def sync(self) -> None:
+        """Make the host particle arrays current (nothing to do on the CPU)."""
 
     def slowest(self) -> int:
         """The particle that sets the CFL limit (smallest h / vsig)."""
