@@ -33,7 +33,7 @@ from pathlib import Path
 import numba
 import numpy as np
 
-from . import materials
+from . import gpu, materials
 from .analysis.render import FIELD_LABELS
 from .deck import load_deck
 from .errors import DeckError, DeviceError, InstabilityError, VariantError
@@ -77,6 +77,10 @@ def _executor(a) -> Executor:
 def cmd_study(a) -> int:
     if a.problem not in STUDIES:
         raise DeckError(f"no study for '{a.problem}'; available: {', '.join(STUDIES)}")
+    if a.device:
+        if a.device == "gpu":
+            gpu.require()  # before any variant starts: one clear line if there is no GPU
+        a.set = [*a.set, f"run.device={json.dumps(a.device)}"]
     extra = {"variants": a.variants} if a.variants else {}
     crit = {"deck": a.deck, "vary": a.vary, "bounds": a.bounds, "codes": a.code}
     if any(v is not None for v in crit.values()):
@@ -144,7 +148,8 @@ def cmd_info(a) -> int:
           f"(detsph {m.get('detsph_version', '?')}), status: {m.get('status', 'unknown')}")
     print(f"  deck: {m.get('deck', '?')}")
     print(f"  particles: {m.get('particles', '?')}  "
-          + "  ".join(f"{k}: {v}" for k, v in m.get("particles_per_material", {}).items()))
+          + "  ".join(f"{k}: {v}" for k, v in m.get("particles_per_material", {}).items())
+          + f"  device: {m.get('device', 'cpu')}")
     if "steps" in m:
         print(f"  steps: {m['steps']}  wall: {m['wall_s']:.1f} s  "
               f"throughput: {m['particle_updates_per_s']:.3g} particle-updates/s  "
@@ -237,6 +242,8 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--out", required=True)
     s.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     s.add_argument("--quiet", action="store_true")
+    s.add_argument("--device", choices=DEVICES,
+                   help="where the variants' SPH steps run (the same as --set run.device=...)")
     s.add_argument("--variants", nargs="+", metavar="NAME",
                    help="the variants to run (2D studies; default: the study's own set, e.g. "
                         "p3 runs run1 run2, and --variants run1 run2 run3 adds run 3)")

@@ -148,6 +148,23 @@ def test_p3_layout_matches_cpu():
     assert la == lb
 
 
+def test_scheme_options_match_cpu():
+    """The options beyond the paper on the GPU: the volume continuity form, the pdV energy
+    form, variable h and the Shepard initial density (computed by the CPU stage, then
+    uploaded), on problem 2 (screen and HE): STEPS steps from t = 0."""
+    sets = [f"resolution.n={N_P2}", 'sph.continuity="volume"', 'sph.energy="pdv"',
+            "sph.variable_h=true", 'sph.initial_density="smoothed"']
+    out = {}
+    for dev in ("cpu", "gpu"):
+        sim = Simulation(_deck("p2", sets, dev))
+        _steps(sim, STEPS)
+        out[dev] = (_state(sim), dict(sim.stepper.limiter_counts))
+    _compare(out["cpu"][0], out["gpu"][0])
+    assert out["cpu"][1] == out["gpu"][1]
+    rho = out["gpu"][0]["rho"]
+    assert np.unique(np.round(rho, 6)).size > 2  # the smoothed interface is there
+
+
 def test_gpu_restarts_bit_for_bit_and_on_the_cpu():
     """A GPU run stopped at a checkpoint and restored on the GPU continues bit for bit; the
     same checkpoint restored on the CPU carries the identical state."""
@@ -285,3 +302,8 @@ def test_device_gpu_without_a_gpu_is_a_clear_error(tmp_path):
     assert "Traceback" not in r.stderr
     assert "--device gpu" in r.stderr and ("GPU" in r.stderr or "driver" in r.stderr)
     assert not (tmp_path / "run").exists()
+    r = subprocess.run([sys.executable, "-m", "detsph", "study", "p1", "--device", "gpu",
+                        "--out", str(tmp_path / "study")], capture_output=True, text=True,
+                       env=env)
+    assert r.returncode == 2 and "Traceback" not in r.stderr and "--device gpu" in r.stderr
+    assert not (tmp_path / "study").exists()

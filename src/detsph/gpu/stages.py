@@ -231,7 +231,7 @@ class GpuHydro(HydroStage):
         rows = n + g
         self.rows = rows
         self.rec = cuda.device_array((rows, len(classic.REC_FIELDS)))
-        self._pack(x)
+        self._pack(x, h)
         col = cuda.device_array(rows)
         bounds = []
         for c, op in ((classic.X, K.MIN), (classic.Y, K.MIN), (classic.X, K.MAX),
@@ -265,11 +265,13 @@ class GpuHydro(HydroStage):
         _go(K.k_to_float, a.shape[0], a, out)
         return out
 
-    def _pack(self, x=None) -> None:
+    def _pack(self, x=None, h=None) -> None:
+        """The record of the current state (or of the positions x and lengths h a list is
+        built from)."""
         d, n = self.state.d, self.state.p.n
         K.k_pack[K.blocks(self.rows), K.TPB](n, self.rows, d.x if x is None else x, d.v, d.rho,
-                                             d.p, d.c, d.h, d.mass, self.src, self.sign,
-                                             self.off, self.rec)
+                                             d.p, d.c, d.h if h is None else h, d.mass,
+                                             self.src, self.sign, self.off, self.rec)
 
     def _stale(self) -> bool:
         d, n = self.state.d, self.state.p.n
