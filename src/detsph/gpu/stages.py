@@ -27,7 +27,15 @@ from ..burn import kinetics
 from ..hydro import classic
 from ..particles import FIELDS, Particles
 from ..problem import Problem
-from ..solver.stepper import LIMITERS, ClassicHydro, HydroStage, Stage, State, Stepper
+from ..solver.stepper import (
+    LIMITERS,
+    ClassicHydro,
+    HydroStage,
+    ProgrammedBurn,
+    Stage,
+    State,
+    Stepper,
+)
 from ..solver.tables import MaterialTables
 from . import require
 
@@ -363,16 +371,8 @@ class GpuHydro(HydroStage):
         self.state.update()
 
 
-class GpuProgrammedBurn(Stage):
+class GpuProgrammedBurn(ProgrammedBurn):
     """``solver.stepper.ProgrammedBurn`` on the device (``burn.programmed.light_one``)."""
-
-    name = "programmed"
-
-    def __init__(self, state: GpuState):
-        self.state = state
-        d_max = state.tables.max_speed
-        self.dt_burn = state.problem.domain.dx / d_max if d_max > 0 else np.inf
-        self.released = 0.0
 
     def rates(self, t: float) -> None:
         st, d, n = self.state, self.state.d, self.state.p.n
@@ -391,9 +391,6 @@ class GpuProgrammedBurn(Stage):
         flag = d.scratch[0]
         _go(K.k_unlit, n, d.W, d.t_light, flag)
         return {"burn": self.dt_burn} if d.reduce(flag, n, K.MAX) > 0.0 else {}
-
-    def finalize(self, t: float, dt: float) -> float:
-        return self.released
 
 
 class GpuKinetics(Stage):
