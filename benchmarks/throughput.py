@@ -30,9 +30,8 @@ same side when both ran.  Issue 13's measurement, on a machine with a GPU (targe
 
     python benchmarks/throughput.py --device cpu gpu --threads 2 --side 1000 2000 --steps 20
 
-On the GPU the profile's shares are host time between the stages' marks: kernel launches are
-asynchronous and the reductions (the dt votes, the list's drift test) are where the host waits,
-so the shares there say where the waits fall, not what each kernel costs.
+On the GPU the profile waits for the device at each mark (``gpu.stages.SyncClock``), so the
+shares are the kernels' times; the waits add a little to the profiled wall time.
 """
 
 from __future__ import annotations

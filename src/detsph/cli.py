@@ -354,3 +354,6 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("detsph: interrupted; snapshots written so far are complete", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # the reader of our output went away (`detsph info RUN | head`)
+        sys.stderr.close()
+        return 0

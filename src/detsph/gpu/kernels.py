@@ -198,8 +198,8 @@ def k_hlen(n, h, h0, rho_ref, rho, variable, h_max):
 def k_eos(n, mat, kind, par, pmin, rho, e, W, aux, p, c, fails):
     i = cuda.grid(1)
     if i < n:
-        fails[i] = update_one(i, _a(mat), _a(kind), _a(par), _a(pmin), _a(rho), _a(e), _a(W),
-                              _a(aux), _a(p), _a(c))
+        fails[i] += update_one(i, _a(mat), _a(kind), _a(par), _a(pmin), _a(rho), _a(e),
+                               _a(W), _a(aux), _a(p), _a(c))
 
 
 @cuda.jit
@@ -288,8 +288,8 @@ def k_react(n, t1, dt, mat, bkind, bpar, q, kind, par, pmin, rho, e, W, aux, p, 
                             _a(p_front), _a(t_shock), _a(drho), _a(mass), _a(hlen), dw_max,
                             _a(rate_out))
         rel[i] = r
-        fails[i] = f
-        subs[i] = s
+        fails[i] += f  # per-particle counters, summed when asked for (no copy each step)
+        subs[i] += s
 
 
 # ----------------------------------------------------------------------------- neighbours

@@ -37,6 +37,7 @@ from ..solver.stepper import (
     Stepper,
 )
 from ..solver.tables import MaterialTables
+from ..solver.timing import NO_CLOCK
 from . import require
 
 cuda = require()
@@ -168,22 +169,71 @@ class Device:
             getattr(self, k).copy_to_host(getattr(p, k))
 
 
+class Counter:
+    """A count kept per particle on the device (failed mixture solves, kinetics sub-steps),
+    summed only when read: no copy each step."""
+
+    def __init__(self, n: int):
+        self.n, self.base = n, 0
+        self.d = cuda.to_device(np.zeros(n))
+
+    def total(self, reduce) -> int:
+        return self.base + int(reduce(self.d, self.n, K.SUM))
+
+    def set(self, value: int) -> None:
+        self.base = int(value)
+        self.d.copy_to_device(np.zeros(self.n))
+
+
+class SyncClock:
+    """A profile clock (``solver.timing``) that waits for the device at each mark, so a part's
+    time is its kernels' and not only their launches' (kernels run asynchronously)."""
+
+    def __init__(self, inner):
+        self.inner = inner
+
+    def now(self) -> float:
+        cuda.synchronize()
+        return self.inner.now()
+
+    def lap(self, part: str, t0: float) -> float:
+        cuda.synchronize()
+        return self.inner.lap(part, t0)
+
+
 class GpuState(State):
     """``solver.stepper.State`` with the arrays on the device (``d``); ``update`` runs the
-    smoothing length and the EOS there.  ``p`` is the host copy, current after ``sync``."""
+    smoothing length and the EOS there.  ``p`` is the host copy, current after ``sync``.
+    ``eos_fails`` and the kinetics sub-steps are counted per particle on the device."""
 
     def __init__(self, problem: Problem, particles: Particles, tables: MaterialTables):
+        self.fails = Counter(particles.n)
         super().__init__(problem, particles, tables)
         self.d = Device(particles, tables)
+
+    @property
+    def clock(self):
+        return self._clock
+
+    @clock.setter
+    def clock(self, value) -> None:
+        """A profile clock is wrapped in a ``SyncClock``; the default records nothing."""
+        self._clock = value if value is NO_CLOCK else SyncClock(value)
+
+    @property
+    def eos_fails(self) -> int:
+        return self.fails.total(self.d.reduce)
+
+    @eos_fails.setter
+    def eos_fails(self, value: int) -> None:
+        self.fails.set(value)
 
     def update(self) -> None:
         d, t, n = self.d, self.d.tables, self.p.n
         t0 = self.clock.now()
         _go(K.k_hlen, n, d.h, d.h0, d.rho_ref, d.rho, self.variable_h, self.h_max)
-        fails = d.scratch[2]
         _go(K.k_eos, n, d.material, t["eos_kind"], t["eos_par"], t["pmin"], d.rho, d.e, d.W,
-            d.aux, d.p, d.c, fails)
-        self.eos_fails += int(d.reduce(fails, n, K.SUM))
+            d.aux, d.p, d.c, self.fails.d)
         self.clock.lap("eos", t0)
 
 
@@ -211,6 +261,7 @@ class GpuHydro(HydroStage):
                     cuda.device_array(n))
         self.x_built, self.h_built = cuda.device_array((n, 2)), cuda.device_array(n)
         self.cap = 32
+        self._host_list = None
         self.rebuilds = 0
         self.n_ghosts = 0
         state.update()
@@ -229,6 +280,8 @@ class GpuHydro(HydroStage):
         on the device; from the positions ``x``, ``h`` (default the current ones: a restart
         builds from the saved build positions, as the CPU backend does)."""
         d, n = self.state.d, self.state.p.n
+        # let go of the old list and record first (the peak memory is that of a rebuild)
+        self.rec = self.nbr = self._host_list = None
         if reorder:
             self._wrap()
         x = d.x if x is None else x
@@ -237,6 +290,9 @@ class GpuHydro(HydroStage):
         self.src, self.sign, self.off, g = make_ghosts(self.state.problem, n, x, reach)
         self.n_ghosts = g
         rows = n + g
+        if rows >= 2**31:
+            raise ValueError("more than 2^31 particles and ghosts: the neighbour indices are "
+                             "32-bit")
         self.rows = rows
         self.rec = cuda.device_array((rows, len(classic.REC_FIELDS)))
         self._pack(x, h)
@@ -286,16 +342,17 @@ class GpuHydro(HydroStage):
         s = d.scratch
         _go(K.k_drift, n, d.x, self.x_built, d.h, self.h_built, s[0], s[1])
         dmax = float(np.sqrt(d.reduce(s[0], n, K.MAX)))
-        dh = d.reduce(s[1], n, K.MAX)
+        dh = max(d.reduce(s[1], n, K.MAX), 0.0)  # as neighbors.needs_rebuild: from 0
         return 2.0 * dmax + 2.0 * dh >= self.skin
 
     def neighbours(self, i: int) -> set[int]:
         """The real particles interacting with particle i (ghosts mapped back)."""
         n = self.state.p.n
-        k = int(self.count.copy_to_host()[i])
-        row = self.nbr.copy_to_host()[:k, i]
-        src = self.src.copy_to_host()
-        return {int(src[j - n]) if j >= n else int(j) for j in row}
+        if self._host_list is None:  # once per list (a diagnostic asks for up to 20 rows)
+            self._host_list = (self.count.copy_to_host(), self.nbr.copy_to_host(),
+                               self.src.copy_to_host())
+        count, nbr, src = self._host_list
+        return {int(src[j - n]) if j >= n else int(j) for j in nbr[:count[i], i]}
 
     def evaluate(self, f: DeviceRates) -> DeviceRates:
         clock = self.state.clock
@@ -401,7 +458,12 @@ class GpuKinetics(Stage):
     def __init__(self, state: GpuState, hydro: GpuHydro):
         self.state, self.hydro = state, hydro
         self.burn_rate = cuda.to_device(np.zeros(state.p.n))
-        self.substeps = 0
+        self.subs = Counter(state.p.n)
+
+    @property
+    def substeps(self) -> int:
+        """Kinetics sub-steps (one mixture solve each) so far."""
+        return self.subs.total(self.state.d.reduce)
 
     def dt_vote(self, t: float) -> dict[str, float]:
         rmax = self.state.d.reduce(self.burn_rate, self.state.p.n, K.MAX)
@@ -410,15 +472,13 @@ class GpuKinetics(Stage):
     def finalize(self, t: float, dt: float) -> float:
         st, d, n = self.state, self.state.d, self.state.p.n
         tb = d.tables
-        rel, fails, subs = d.scratch
+        rel = d.scratch[0]
         t0 = st.clock.now()
         _go(K.k_react, n, t + dt, dt, d.material, tb["burn_kind"], tb["burn_par"], tb["q"],
             tb["eos_kind"], tb["eos_par"], tb["pmin"], d.rho, d.e, d.W, d.aux, d.p, d.c,
             d.p_front, d.t_shock, self.hydro.drho, d.mass, d.h, kinetics.DW_SUBSTEP,
-            self.burn_rate, rel, fails, subs)
+            self.burn_rate, rel, st.fails.d, self.subs.d)
         released = d.reduce(rel, n, K.SUM)
-        st.eos_fails += int(d.reduce(fails, n, K.SUM))
-        self.substeps += int(d.reduce(subs, n, K.SUM))
         st.clock.lap("kinetics", t0)
         return released
 
@@ -448,9 +508,19 @@ class GpuStepper(Stepper):
             self.stages.append(GpuKinetics(self.state, self.hydro))
         self.limiter = "cfl"
         self.limiter_counts = dict.fromkeys(LIMITERS, 0)
+        self._dirty = False
+
+    def step(self, t: float, dt_cap: float):
+        res = super().step(t, dt_cap)
+        self._dirty = True
+        return res
 
     def sync(self) -> None:
-        self.state.d.download(self.state.p)
+        """The host particles current: the moving fields copied back once after the steps
+        since the last copy (a no-op otherwise)."""
+        if self._dirty:
+            self.state.d.download(self.state.p)
+            self._dirty = False
 
     def energy(self) -> tuple[float, float]:
         d, n = self.state.d, self.state.p.n
@@ -492,4 +562,5 @@ class GpuStepper(Stepper):
 
     def restore(self, arrays: dict, attrs: dict) -> None:
         self.state.d.upload(self.state.p)
+        self._dirty = False
         super().restore(arrays, attrs)

@@ -107,7 +107,7 @@ class Simulation:
         self.problem = problem
         if particles is None:
             particles = build_particles(problem)
-        self.particles = particles
+        self._particles = particles
         self.material_names = problem.material_names
         self.tables = MaterialTables.pack(problem.materials)
         p = self.particles
@@ -126,6 +126,16 @@ class Simulation:
         self.wall_before = 0.0  # wall time of earlier legs of a restarted run
         self.limiter = "cfl"  # the limiter of the last step
         self._stop: int | None = None
+
+    @property
+    def particles(self) -> Particles:
+        """The particles, current on the host (``Stepper.sync``: a copy from the device after
+        GPU steps, nothing on the CPU), so a study's monitor or a script reads today's state
+        on either backend."""
+        stepper = self.__dict__.get("stepper")
+        if stepper is not None:
+            stepper.sync()
+        return self._particles
 
     # ------------------------------------------------------------------ physics
     @property
@@ -159,7 +169,10 @@ class Simulation:
 
     # ------------------------------------------------------------------ instability
     def _check(self, dt: float) -> None:
-        st, p, dom, bnd = self.stepper, self.particles, self.problem.domain, self.problem.boundary
+        # the host copy as it stands (no device copy each step): bad_particles and escaped
+        # count on the device and bring the state back only when something is wrong
+        st, p = self.stepper, self._particles
+        dom, bnd = self.problem.domain, self.problem.boundary
         bad = st.bad_particles(ENERGY_FLOOR)
         if bad.size:
             i = bad[0]
@@ -184,7 +197,6 @@ class Simulation:
                            f"(limiter {self.limiter})")
 
     def _unstable(self, idx: list[int], what: str) -> None:
-        self.stepper.sync()
         p = self.particles
         i = idx[0]
         self._diagnostic_ids = idx
@@ -213,7 +225,6 @@ class Simulation:
     def checkpoint_state(self) -> tuple[dict, dict]:
         """Everything a restart needs: the checkpoint fields of ``particles.FIELDS``, the
         stepper's state, the clock, the energy balance and the counters."""
-        self.stepper.sync()
         p = self.particles
         arrays = {f"p/{k}": v for k, v in p.arrays(CHECKPOINT_FIELDS).items()}
         st_arrays, st_attrs = self.stepper.checkpoint()
@@ -296,8 +307,7 @@ class Simulation:
                     while self.t < t_out:
                         dt = self.advance(t_out)
                         if monitor is not None:
-                            self.stepper.sync()
-                            monitor(self)
+                            monitor(self)  # sim.particles is current when it reads it
                         report.update(self.step_count, self.t, dt, self.limiter,
                                       self.energy_error)
                         now = wallclock.perf_counter()
@@ -309,12 +319,9 @@ class Simulation:
                             last_ckpt = now
                         if self._stop is not None:
                             raise RunInterrupted(self._stop, self.t, self.step_count)
-                    if stop_when is not None:
-                        self.stepper.sync()
-                        if stop_when(self):
-                            status = "stopped early"
-                            break
-            self.stepper.sync()  # the particles current on the host for the caller
+                    if stop_when is not None and stop_when(self):
+                        status = "stopped early"
+                        break
             if out is not None:
                 self._checkpoint_with_wall(out, wallclock.perf_counter() - start)
         except RunInterrupted as exc:
@@ -368,6 +375,5 @@ class Simulation:
                 signal.signal(s, h)
 
     def _snapshot(self, writer: SnapshotWriter) -> None:
-        self.stepper.sync()
         writer.write(self.t, self.step_count, self.particles.output_fields())
         self.n_snapshots = writer.n_written

@@ -87,8 +87,14 @@ def advance_one(i, dt, x0, v0, rho0, e0, vx, dv, drho, de, x, v, rho, e, rho_ref
         x[i, a] = x0[i, a] + dt * vx[i, a]
         v[i, a] = v0[i, a] + dt * dv[i, a]
     d = dt * drho[i]
-    rho[i] = rho0[i] + d if d > -0.5 * rho0[i] else \
-        max(rho0[i] * math.exp(d / rho0[i]), RHO_TORN * rho_ref[i])
+    if d > -0.5 * rho0[i]:
+        rho[i] = rho0[i] + d
+    else:
+        # the floor by comparison, not max(): a NaN stays NaN on the GPU too (CUDA's fmax
+        # would drop it) and the soundness check sees it on either backend
+        r = rho0[i] * math.exp(d / rho0[i])
+        floor = RHO_TORN * rho_ref[i]
+        rho[i] = floor if r < floor else r
     e[i] = e0[i] + dt * de[i]
 
 
