@@ -153,13 +153,15 @@ def _near(xi, yi, hi, x, h, j, skin):
 
 
 @njit(parallel=True)
-def _scan_half(n, x, h, skin, rorder, rstart, gorder, gstart, lo_x, lo_y, cell, ncx, ncy,
-               ordered, cap, slab, count):
-    """The half list of each real particle into its row of ``slab`` (up to ``cap``; the true
-    count goes to ``count``).  Real candidates come from the real particles' bins, only
-    j > i; with ``ordered`` (the reals sorted by cell id of this grid) the cells before i's
-    hold only j < i and are skipped.  Ghosts (all j > i) come from their own bins."""
-    for i in prange(n):
+def _scan_half(i0, i1, n, x, h, skin, rorder, rstart, gorder, gstart, lo_x, lo_y, cell, ncx,
+               ncy, ordered, cap, slab, count):
+    """The half list of each real particle i in [i0, i1) into row i - i0 of ``slab`` (up to
+    ``cap``; the true count goes to count[i]).  Real candidates come from the real particles'
+    bins, only j > i; with ``ordered`` (the reals sorted by cell id of this grid) the cells
+    before i's hold only j < i and are skipped.  Ghosts (all j > i) come from their own
+    bins."""
+    for r in prange(i1 - i0):
+        i = i0 + r
         xi, yi, hi = x[i, 0], x[i, 1], h[i]
         cx = min(max(int((xi - lo_x) / cell), 0), ncx - 1)
         cy = min(max(int((yi - lo_y) / cell), 0), ncy - 1)
@@ -172,31 +174,40 @@ def _scan_half(n, x, h, skin, rorder, rstart, gorder, gstart, lo_x, lo_y, cell, 
                         j = rorder[q]
                         if j > i and _near(xi, yi, hi, x, h, j, skin):
                             if k < cap:
-                                slab[i, k] = j
+                                slab[r, k] = j
                             k += 1
                 for q in range(gstart[c], gstart[c + 1]):
                     j = n + gorder[q]
                     if _near(xi, yi, hi, x, h, j, skin):
                         if k < cap:
-                            slab[i, k] = j
+                            slab[r, k] = j
                         k += 1
         count[i] = k
 
 
 @njit(parallel=True)
-def _compact(n, slab, offsets, nbr):
-    for i in prange(n):
-        o = offsets[i]
-        for k in range(offsets[i + 1] - o):
-            nbr[o + k] = slab[i, k]
+def _compact(i0, i1, slab, offsets, nbr):
+    for r in prange(i1 - i0):
+        o = offsets[i0 + r]
+        for k in range(offsets[i0 + r + 1] - o):
+            nbr[o + k] = slab[r, k]
+
+
+#: particles a block of the half-list build scans at once (its scratch rows: BLOCK x cap)
+BLOCK = 1 << 15
 
 
 def build_half(x: np.ndarray, h: np.ndarray, n: int, skin: float, g: Grid,
-               ordered: bool = False, cap: int = 32):
+               ordered: bool = False, cap: int = 32, size_hint: int = 0,
+               block: int = BLOCK):
     """The half list (j > i) of the first n particles among all of ``x`` (real then ghosts),
-    in one pass into rows of ``cap`` (a second pass with the needed width if a row
-    overflows).  ``ordered``: the first n particles are sorted by cell id of ``g``
-    (``cell_order``), which lets the scan skip the cells behind each particle.
+    in one pass, ``block`` particles at a time, into scratch rows of ``cap`` (a block is
+    scanned again, wider, if a row overflows), each block compacted into the list as it is
+    done.  The list's buffer starts at ``size_hint`` entries (the caller's last list size;
+    default 16 a particle) and grows by half when short, so the peak memory is the list and
+    one block's rows, not rows of ``cap`` for every particle.  ``ordered``: the first n
+    particles are sorted by cell id of ``g`` (``cell_order``), which lets the scan skip the
+    cells behind each particle.  Rows do not depend on the blocking.
 
     Returns (offsets, nbr, width): CSR as ``build``, and the widest row (the next call's cap).
     """
@@ -205,19 +216,29 @@ def build_half(x: np.ndarray, h: np.ndarray, n: int, skin: float, g: Grid,
     rorder, rstart = bin_particles(x[:n], g.lo_x, g.lo_y, g.cell, g.ncx, g.ncy)
     gorder, gstart = bin_particles(x[n:], g.lo_x, g.lo_y, g.cell, g.ncx, g.ncy)
     count = np.empty(n, np.int64)
-    for _ in range(2):
-        slab = np.empty((n, cap), np.int32)
-        _scan_half(n, x, h, skin, rorder, rstart, gorder, gstart, g.lo_x, g.lo_y, g.cell,
-                   g.ncx, g.ncy, ordered, cap, slab, count)
-        width = int(count.max()) if n else 0
-        if width <= cap:
-            break
-        cap = width
     offsets = np.zeros(n + 1, np.int64)
-    np.cumsum(count, out=offsets[1:])
-    nbr = np.empty(offsets[-1], np.int32)
-    _compact(n, slab, offsets, nbr)
-    return offsets, nbr, width
+    buf = np.empty(max(size_hint or 16 * n, 1), np.int32)
+    slab = np.empty((min(block, n), cap), np.int32)
+    i0 = 0
+    while i0 < n:
+        i1 = min(i0 + block, n)
+        _scan_half(i0, i1, n, x, h, skin, rorder, rstart, gorder, gstart, g.lo_x, g.lo_y,
+                   g.cell, g.ncx, g.ncy, ordered, cap, slab, count)
+        width = int(count[i0:i1].max())
+        if width > cap:  # a row overflowed: this block again, with rows that wide
+            cap = width
+            slab = np.empty((min(block, n), cap), np.int32)
+            continue
+        np.cumsum(count[i0:i1], out=offsets[i0 + 1:i1 + 1])
+        offsets[i0 + 1:i1 + 1] += offsets[i0]
+        if offsets[i1] > buf.shape[0]:
+            grown = np.empty(max(int(offsets[i1]), int(1.5 * buf.shape[0])), np.int32)
+            grown[:offsets[i0]] = buf[:offsets[i0]]
+            buf = grown
+        _compact(i0, i1, slab, offsets, buf)
+        i0 = i1
+    width = int(count.max()) if n else 0
+    return offsets, buf[:offsets[n]], width
 
 
 #: the smallest strip of the pair-loop colouring (more strips than threads balance the load)

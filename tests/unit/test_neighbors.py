@@ -119,9 +119,14 @@ def test_half_list_single_pass_matches_two_pass(variable):
     xa, ha = with_ghosts(x)
     g = neighbors.grid(xa, ha, skin)
     ref_o, ref_n = neighbors.build(xa, ha, n, skin, half=True)
-    for cap in (2, 64):  # 2: every row overflows and is searched again
-        o, nb, width = neighbors.build_half(xa, ha, n, skin, g, ordered=False, cap=cap)
+    whole = neighbors.build_half(xa, ha, n, skin, g, ordered=False)
+    # cap 2: every block overflows and is scanned again; blocks of 7 and 128 particles, and a
+    # buffer of 1 entry that has to grow, give the same list as one block
+    for cap, block, hint in ((2, neighbors.BLOCK, 0), (64, 7, 1), (3, 128, 5)):
+        o, nb, width = neighbors.build_half(xa, ha, n, skin, g, ordered=False, cap=cap,
+                                            size_hint=hint, block=block)
         assert width == np.diff(ref_o).max()
+        assert np.array_equal(o, whole[0]) and np.array_equal(nb, whole[1])
         for i in range(n):
             assert set(nb[o[i]:o[i + 1]].tolist()) == set(ref_n[ref_o[i]:ref_o[i + 1]].tolist())
     # sorted by cell of the same grid: the cells behind are skipped, the list is the same

@@ -263,6 +263,7 @@ class ClassicHydro(HydroStage):
         self.f0, self.f1 = Rates(n), Rates(n)
         self.acc = np.zeros((n, 5))
         self.cap = 32  # the row width of the neighbour search (grows to the widest row)
+        self.list_size = 0  # the last list's length (the next build's first buffer size)
         self._y0 = (np.zeros((n, 2)), np.zeros((n, 2)), np.zeros(n), np.zeros(n))
         self.rebuilds = 0
         state.update()
@@ -290,8 +291,10 @@ class ClassicHydro(HydroStage):
         total = p.n + self.src.shape[0]
         self.rec = np.empty((total, len(classic.REC_FIELDS)))
         self._fill()
-        self.offsets, self.nbr, width = neighbors.build_half(xa, ha, p.n, self.skin, g,
-                                                             ordered=reorder, cap=self.cap)
+        self.offsets, self.nbr, width = neighbors.build_half(
+            xa, ha, p.n, self.skin, g, ordered=reorder, cap=self.cap,
+            size_hint=int(1.02 * self.list_size) + 64 if self.list_size else 0)
+        self.list_size = int(self.nbr.shape[0])
         self.cap = max(self.cap, width)
         self.strips = neighbors.strips(self.offsets, self.nbr, p.n)
         self.x_built, self.h_built = p.x.copy(), p.h.copy()
