@@ -147,6 +147,36 @@ def test_dead_zone_and_fronts_on_a_constructed_field():
     assert np.allclose(xd, 5.95) and np.allclose(xs, 6.95) and yc.size == 20
 
 
+def test_dead_zone_table_counts_each_definition():
+    """A 4 x 4 mm acceptor shocked 1 us ago except its last column: a 2 x 3 mm block with
+    W = 1, a 1 x 3 mm strip beside it with W = 0.95, a 1 x 3 mm strip with W = 0.7, the rest
+    burned; each definition's area follows by hand."""
+    dx = 0.1
+    g = (np.arange(40) + 0.5) * dx
+    x, y = [a.ravel() for a in np.meshgrid(g, g, indexing="ij")]
+    W = np.zeros(x.size)
+    band = y < 3.0
+    W[band & (x < 2.0)] = 1.0
+    W[band & (x >= 2.0) & (x < 3.0)] = 0.95
+    W[band & (x >= 3.0)] = 0.7
+    t_shock = np.where(x < 3.9, 0.5, np.inf)  # the last column: never shocked
+    snap = SimpleNamespace(x=np.column_stack([x, y]), W=W, t=1.5, t_shock=t_shock,
+                           material=np.zeros(x.size, int))
+    rows = d2.dead_zone_table(snap, 0, dx * dx)
+    area = {(r["age_us"], r["threshold"]): r["area_mm2"] for r in rows}
+    assert area[(0.5, 0.99)] == pytest.approx(6.0)
+    assert area[(0.5, 0.9)] == pytest.approx(9.0)
+    assert area[(0.5, 0.5)] == pytest.approx(6.0 + 3.0 + 0.9 * 3.0)  # x < 3.9 of the W = 0.7
+    assert area[(0.5, None)] == pytest.approx(6.0 + 0.95 * 3.0 + 0.7 * 0.9 * 3.0)
+    assert area[(1.0, 0.9)] == pytest.approx(9.0)       # shocked exactly 1 us ago
+    assert area[(0.25, 0.9)] == area[(1.0, 0.9)]
+    [default] = [r for r in rows if r["default"]]
+    assert default["area_mm2"] == pytest.approx(d2.dead_zone_area(snap, 0, dx * dx))
+    later = SimpleNamespace(**{**vars(snap), "t": 1.4})  # shocked 0.9 us ago: not for 1 us
+    assert {(r["age_us"], r["threshold"]): r["area_mm2"]
+            for r in d2.dead_zone_table(later, 0, dx * dx)}[(1.0, 0.9)] == 0.0
+
+
 def test_study_writes_outcomes_and_figures(tmp_path):
     """`detsph study p5` at a coarse lattice and a short time: the outcome table has the
     issue's columns, the shock leads the detonation front, the burned fraction is a fraction
@@ -167,3 +197,8 @@ def test_study_writes_outcomes_and_figures(tmp_path):
     both = np.isfinite(h[:, 1]) & np.isfinite(h[:, 2])
     assert np.all(np.diff(h[:, 0]) > 0) and np.all(h[both, 2] >= h[both, 1] - 0.05)
     assert (tmp_path / "history.png").is_file() and (tmp_path / "delta_0.2_W_t1.png").is_file()
+    with (tmp_path / "dead_zone.csv").open() as f:
+        dead = list(csv.DictReader(f))
+    [default] = [r for r in dead if r["default"] == "True" and float(r["t_us"]) == 1.0]
+    assert float(default["area_mm2"]) == pytest.approx(float(rows[0]["dead_zone_mm2"]))
+    assert len(dead) == len(d2.DEAD_AGES) * (len(d2.DEAD_W) + 1)  # one snapshot time, 1 us

@@ -56,6 +56,30 @@ def dead_zone_area(snap, mid: int, cell_area: float, age: float = 0.5) -> float:
     return float(m.sum() * cell_area)
 
 
+#: the definition variants of ``dead_zone_table``: W thresholds and ages (us)
+DEAD_W = (0.5, 0.9, 0.99)
+DEAD_AGES = (0.25, 0.5, 1.0)
+
+
+def dead_zone_table(snap, mid: int, cell_area: float) -> list[dict]:
+    """The dead zone under every variant of its definition, to show how much the area owes to
+    the thresholds (docs/verification/p3_dead_zone.md): for each W threshold in ``DEAD_W``
+    (``threshold`` None: the threshold-free unreacted area sum W cell_area over the shocked
+    particles) and each age in ``DEAD_AGES``, the area (mm^2); ``default`` marks the variant of
+    ``dead_zone_area``."""
+    m = (snap.material == mid) & np.isfinite(snap.t_shock)
+    W, ts = snap.W[m], snap.t_shock[m]
+    rows = []
+    for age in DEAD_AGES:
+        old = ts <= snap.t - age
+        for thr in (*DEAD_W, None):
+            area = float(np.sum(W[old]) if thr is None else np.sum(old & (W > thr)))
+            rows.append({"t_us": float(snap.t), "age_us": age, "threshold": thr,
+                         "area_mm2": area * cell_area,
+                         "default": thr == 0.9 and age == 0.5})
+    return rows
+
+
 def front_curves(snap, mid: int, dy: float, p_shock: float = 1.0):
     """(y, x_detonation(y), x_shock(y)) over bins of width dy across the acceptor: the fronts
     to draw on a field map (NaN where a bin has no such particle)."""

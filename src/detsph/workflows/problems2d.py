@@ -7,6 +7,8 @@ detonation and shock fronts along the symmetry axis at every step, and writes
 - ``DIR/history.csv`` and ``history.png``: front positions and burned fraction against time;
 - ``DIR/<variant>_<field>_t<T>.png``: particle fields (W for problems 3-5, rho for 6) at the
   paper's times with the detonation (W = 1/2) and shock (p = 1 GPa) fronts drawn;
+- ``DIR/dead_zone.csv``: the dead zone at those times under each variant of its definition
+  (``detonation2d.dead_zone_table``: W thresholds, ages, the threshold-free unreacted area);
 - for problem 3, ``fronts.csv``: the axis front of run 1 against run 2 at 1.5, 3, 4.5 us.
 Definitions of the outcomes: :mod:`detsph.analysis.detonation2d`.  The materials are the same
 sets in every problem (docs/method.md §6: one parameter set per material); nothing is
@@ -148,7 +150,7 @@ def study_2d(problem: str, out: Path, overrides: list[str] | None = None,
                               (problem, name, list(overrides or []),
                                str(out / name.replace("=", "_")),
                                progress and executor.in_process)) for name in names])
-    rows, hists = [], {}
+    rows, hists, dead = [], {}, []
     label = f"problem {problem[1:]}" if problem[1:].isdigit() else f"{problem} study"
     for name, (man, hist) in zip(names, done, strict=True):
         prob, acceptor = variant_problem(problem, name, overrides)
@@ -179,6 +181,8 @@ def study_2d(problem: str, out: Path, overrides: list[str] | None = None,
             if abs(run.times[run.index_at(t)] - t) > 1e-6:
                 continue  # stopped before this time (the detonation had arrived)
             s = run.at(t)
+            dead += [{"variant": name, **r}
+                     for r in d2.dead_zone_table(s, acceptor, prob.domain.dx ** 2)]
             y, xd, xs = d2.front_curves(s, acceptor, 2.0 * prob.domain.dx)
             field_map(s, spec["field"], out / f"{d.name}_{spec['field']}_t{t:g}.png",
                       f"{label}, {name}: {spec['field']} at t = {t:g} us",
@@ -189,6 +193,11 @@ def study_2d(problem: str, out: Path, overrides: list[str] | None = None,
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
+    if dead:
+        with (out / "dead_zone.csv").open("w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=list(dead[0]))
+            w.writeheader()
+            w.writerows(dead)
     with (out / "history.csv").open("w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["variant", "t_us", "x_det_mm", "x_shock_mm", "burned_fraction"])
