@@ -15,6 +15,7 @@
                [--scatter] [--unit cm|mm] [--mirror]   particles instead; axis unit; reflect
                [--movie OUT.gif|OUT.mp4]              the field over all snapshots
     detsph materials                                  the shipped material sets and sources
+    detsph cache [--clear [--stale]]                  the compiled-kernel cache; delete it
 
 A study's variants are independent runs, each in its own folder under --out.  ``--jobs N``
 runs them in N processes with (threads // N) Numba threads each (``--threads``, default all
@@ -26,6 +27,7 @@ figures are the same as a serial study's, and a study run again reuses its finis
 from __future__ import annotations
 
 import argparse
+import faulthandler
 import json
 import sys
 from pathlib import Path
@@ -33,7 +35,7 @@ from pathlib import Path
 import numba
 import numpy as np
 
-from . import gpu, materials
+from . import gpu, jit, materials
 from .analysis.render import FIELD_LABELS
 from .deck import load_deck
 from .errors import DeckError, DeviceError, InstabilityError, VariantError
@@ -202,6 +204,23 @@ def cmd_materials(a) -> int:
     return 0
 
 
+def cmd_cache(a) -> int:
+    """The kernel cache: where it is, how large, and (``--clear``) deleting it."""
+    if a.clear:
+        gone = jit.clear_cache(stale_only=a.stale)
+        for d in gone:
+            print(f"deleted {d}")
+        if not gone:
+            print("nothing to delete")
+        return 0
+    if not jit.CACHE:
+        print("kernel cache: off (DETSPH_NUMBA_CACHE=0, or its folder is not writable): "
+              "every process compiles in memory")
+    for d, size, current in jit.cache_folders():
+        print(f"{d}  {size / 1e6:8.1f} MB  {'this source' if current else 'stale'}")
+    return 0
+
+
 def _positive(text: str) -> int:
     n = int(text)
     if n < 1:
@@ -313,6 +332,12 @@ def parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_plot)
     m = sub.add_parser("materials", help="list the shipped material sets")
     m.set_defaults(func=cmd_materials)
+    k = sub.add_parser("cache", help="the compiled-kernel cache: its folders and sizes, or "
+                       "--clear to delete it (the next run compiles again, minutes)")
+    k.add_argument("--clear", action="store_true", help="delete the cache folders")
+    k.add_argument("--stale", action="store_true",
+                   help="with --clear: only the folders of other source versions")
+    k.set_defaults(func=cmd_cache)
     return ap
 
 
@@ -337,6 +362,10 @@ def _variant_failed(exc: VariantError) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     a = parser().parse_args(argv)
+    # a crash inside a compiled kernel then names the Python frame it came from
+    # (README, the kernel cache); pytest and other hosts keep their own handler
+    if not faulthandler.is_enabled():
+        faulthandler.enable()
     _threads(a.threads)
     try:
         return a.func(a)

@@ -26,6 +26,7 @@ from __future__ import annotations
 import contextlib
 import hashlib
 import os
+import shutil
 import threading
 from pathlib import Path
 
@@ -38,7 +39,8 @@ try:  # POSIX: the cross-process compile lock (compile_lock)
 except ImportError:  # pragma: no cover - Windows
     fcntl = None
 
-__all__ = ["CACHE", "CACHE_DIR", "njit", "prange", "source_digest"]
+__all__ = ["CACHE", "CACHE_DIR", "cache_folders", "clear_cache", "njit", "prange",
+           "source_digest"]
 
 PACKAGE = Path(__file__).resolve().parent
 
@@ -116,6 +118,31 @@ if CACHE:
     CACHE = _writable(CACHE_DIR) and _install_locator(CACHE_DIR)
     if not CACHE:
         CACHE_DIR = None
+
+
+def cache_folders() -> list[tuple[Path, int, bool]]:
+    """Every kernel-cache folder under the cache base (one per source version this machine
+    has compiled): (path, bytes, whether it is this source's)."""
+    base = _base()
+    out = []
+    for d in sorted(base.glob("numba-*")) if base.is_dir() else []:
+        size = sum(f.stat().st_size for f in d.rglob("*") if f.is_file())
+        out.append((d, size, CACHE_DIR is not None and d.resolve() == CACHE_DIR.resolve()))
+    return out
+
+
+def clear_cache(stale_only: bool = False) -> list[Path]:
+    """Delete the kernel-cache folders (with ``stale_only``, those of other source versions
+    only); returns the folders deleted.  The next run compiles afresh (minutes).  A crash
+    inside a compiled kernel that a fresh cache cures is a cache fault (README, "Compiled
+    kernels are cached")."""
+    gone = []
+    for d, _, current in cache_folders():
+        if stale_only and current:
+            continue
+        shutil.rmtree(d, ignore_errors=True)
+        gone.append(d)
+    return gone
 
 
 _held = threading.local()

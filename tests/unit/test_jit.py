@@ -68,3 +68,34 @@ def test_processes_compiling_into_a_fresh_cache_take_turns(tmp_path):
     assert os.path.isfile(os.path.join(folder, ".compile.lock"))
     with jit.compile_lock(), jit.compile_lock():  # re-entrant in one process
         pass
+
+
+def _detsph(*args, env):
+    return subprocess.run([sys.executable, "-m", "detsph", *args], env={**os.environ, **env},
+                          capture_output=True, text=True, timeout=300)
+
+
+@pytest.mark.skipif(os.environ.get("DETSPH_NUMBA_CACHE") == "0", reason="cache switched off")
+def test_cache_command_lists_and_clears_the_folders(tmp_path):
+    """`detsph cache` lists this source's folder and a stale one with their sizes; `--clear
+    --stale` deletes only the stale one, `--clear` the rest."""
+    stale = tmp_path / "numba-0123456789abcdef"
+    (stale / "eos").mkdir(parents=True)
+    (stale / "eos" / "x.nbc").write_bytes(b"\0" * 2_000_000)
+    (tmp_path / "unrelated").mkdir()  # not a cache folder: never touched
+    env = {"DETSPH_CACHE_DIR": str(tmp_path)}
+    r = _detsph("cache", env=env)
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    current = f"numba-{jit.source_digest()}"
+    assert any(current in ln and ln.endswith("this source") for ln in lines)
+    [old] = [ln for ln in lines if stale.name in ln]
+    assert old.endswith("stale") and "2.0 MB" in old
+    r = _detsph("cache", "--clear", "--stale", env=env)
+    assert r.returncode == 0 and not stale.exists() and (tmp_path / current).is_dir()
+    r = _detsph("cache", "--clear", env=env)
+    assert r.returncode == 0 and not (tmp_path / current).exists()
+    assert (tmp_path / "unrelated").is_dir()
+    # a new process makes its (empty) folder on import: that is all a second clear finds
+    assert _detsph("cache", "--clear", env=env).stdout.split() == ["deleted",
+                                                                    str(tmp_path / current)]
