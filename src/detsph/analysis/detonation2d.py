@@ -48,12 +48,15 @@ def burned_fraction(snap, mid: int) -> float:
     return float(1.0 - np.sum(snap.mass[m] * snap.W[m]) / np.sum(snap.mass[m]))
 
 
-def dead_zone_area(snap, mid: int, cell_area: float, age: float = 0.5) -> float:
+def dead_zone_area(snap, mid: int, cell_area: float, age: float = 0.5,
+                   threshold: float | None = 0.9) -> float:
     """Area (mm^2, initial lattice cells) of acceptor HE shocked at least ``age`` us ago and
-    still essentially unreacted (W > 0.9)."""
-    m = (snap.material == mid) & (snap.W > 0.9) & np.isfinite(snap.t_shock) \
-        & (snap.t_shock <= snap.t - age)
-    return float(m.sum() * cell_area)
+    still essentially unreacted (W > ``threshold``); ``threshold`` None: the threshold-free
+    unreacted area, sum W cell_area over those shocked particles."""
+    m = (snap.material == mid) & np.isfinite(snap.t_shock) & (snap.t_shock <= snap.t - age)
+    if threshold is None:
+        return float(np.sum(snap.W[m]) * cell_area)
+    return float(np.sum(m & (snap.W > threshold)) * cell_area)
 
 
 #: the definition variants of ``dead_zone_table``: W thresholds and ages (us)
@@ -62,22 +65,14 @@ DEAD_AGES = (0.25, 0.5, 1.0)
 
 
 def dead_zone_table(snap, mid: int, cell_area: float) -> list[dict]:
-    """The dead zone under every variant of its definition, to show how much the area owes to
-    the thresholds (docs/verification/p3_dead_zone.md): for each W threshold in ``DEAD_W``
-    (``threshold`` None: the threshold-free unreacted area sum W cell_area over the shocked
-    particles) and each age in ``DEAD_AGES``, the area (mm^2); ``default`` marks the variant of
-    ``dead_zone_area``."""
-    m = (snap.material == mid) & np.isfinite(snap.t_shock)
-    W, ts = snap.W[m], snap.t_shock[m]
-    rows = []
-    for age in DEAD_AGES:
-        old = ts <= snap.t - age
-        for thr in (*DEAD_W, None):
-            area = float(np.sum(W[old]) if thr is None else np.sum(old & (W > thr)))
-            rows.append({"t_us": float(snap.t), "age_us": age, "threshold": thr,
-                         "area_mm2": area * cell_area,
-                         "default": thr == 0.9 and age == 0.5})
-    return rows
+    """``dead_zone_area`` under every variant of its definition, to show how much the area
+    owes to the thresholds (docs/verification/p3_dead_zone.md): each W threshold of
+    ``DEAD_W`` and None (threshold-free) at each age of ``DEAD_AGES``; ``default`` marks the
+    outcome table's variant (the defaults of ``dead_zone_area``)."""
+    return [{"t_us": float(snap.t), "age_us": age, "threshold": thr,
+             "area_mm2": dead_zone_area(snap, mid, cell_area, age, thr),
+             "default": thr == 0.9 and age == 0.5}
+            for age in DEAD_AGES for thr in (*DEAD_W, None)]
 
 
 def front_curves(snap, mid: int, dy: float, p_shock: float = 1.0):

@@ -132,6 +132,14 @@ def variant_task(problem: str, name: str, overrides: list[str], d: str,
     return run_variant(Path(d), prob, acceptor, progress)
 
 
+def _write_rows(path: Path, rows: list[dict]) -> None:
+    """A table of dicts (the first row's keys as the header) as CSV."""
+    with path.open("w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+
+
 def study_2d(problem: str, out: Path, overrides: list[str] | None = None,
              progress: bool = True, variants: list[str] | None = None,
              executor: Executor | None = None) -> list[dict]:
@@ -189,15 +197,9 @@ def study_2d(problem: str, out: Path, overrides: list[str] | None = None,
                       fronts=[("detonation front (W = 1/2)", xd, y),
                               ("shock front (p = 1 GPa)", xs, y)],
                       grey=~explosive[s.material] if spec["field"] == "W" else None)
-    with (out / "outcomes.csv").open("w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    _write_rows(out / "outcomes.csv", rows)
     if dead:
-        with (out / "dead_zone.csv").open("w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(dead[0]))
-            w.writeheader()
-            w.writerows(dead)
+        _write_rows(out / "dead_zone.csv", dead)
     with (out / "history.csv").open("w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["variant", "t_us", "x_det_mm", "x_shock_mm", "burned_fraction"])
