@@ -1,7 +1,7 @@
 """The inert shocked state of problem 2 in SPH and in the 1D grid code (p2_sph_vs_grid.md §7).
 
     python docs/verification/p2_shock_state.py screen U N H_FACTOR sph|grid [KEY=VALUE ...]
-    python docs/verification/p2_shock_state.py self N H_FACTOR sph
+    python docs/verification/p2_shock_state.py self N H_FACTOR sph [KEY=VALUE ...]
 
 ``screen``: the problem-2 deck with the reactant made inert (``lx17-reactant``) behind the Al
 screen at U km/s; prints the pressure and density in the middle of the shocked HE at 1.2 us
@@ -62,13 +62,14 @@ def main(argv):
                           "rho_he": float(np.mean(snap["rho"][mid])),
                           "p_screen": float(np.mean(snap["p"][screen]))}))
         return
-    n, hf, code = int(argv[1]), float(argv[2]), argv[3]
+    n, hf, code, extra = int(argv[1]), float(argv[2]), argv[3], argv[4:]
     u = 1.0892
     exact = shock_state(pfun, reactant.rho0, u)
     prob = detsph.load_deck("p2", [
         f"resolution.n={n}", f"sph.h_factor={hf}", *common,
         "materials.screen.from='lx17-reactant'", f"regions.0.density='{reactant.rho0} g/cm3'",
-        "regions.0.energy='0 kJ/g'", f"regions.0.velocity=['{2 * u} km/s', '0 km/s']"])
+        "regions.0.energy='0 kJ/g'", f"regions.0.velocity=['{2 * u} km/s', '0 km/s']",
+        *extra])
     snap = final_snapshot(prob, code)
     mid, _ = shocked(snap)
     print(json.dumps({"code": code, "n": n, "h_factor": hf, "u": float(np.mean(snap["v"][mid, 0])),

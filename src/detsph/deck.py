@@ -24,7 +24,9 @@ A deck (see ``problems/*.toml``) has the sections
                   without pressure, e.g. unreacted HE torn at an interface; also conservative),
                   kinetics_density: "particle" (the paper's: the rate law sees the particle's
                   reactant density) or "smoothed" (its kernel average inside the material,
-                  docs/method.md §4.4; CPU SPH only)
+                  docs/method.md §4.4; CPU SPH only),
+                  gradient: "kernel" (the paper's) or "corrected" (the first-order corrected
+                  kernel gradient in eqs. (2)-(4), docs/method.md §2.8; planar CPU SPH only)
     [output]      times = [...], every
     [materials.NAME]   from = "shipped-set" (see detsph.materials) or an inline table
     [[regions]]   material, velocity, density, energy, spacing (this region's lattice
@@ -76,6 +78,7 @@ from .problem import (
     DEVICES,
     ENERGY_FORMS,
     GEOMETRIES,
+    GRADIENTS,
     GRID_Q_LENGTHS,
     GRID_VISCOSITIES,
     INITIAL_DENSITY,
@@ -273,7 +276,7 @@ def problem_from_dict(deck: dict, source: str = "<deck>", text: str = "") -> Pro
     st = deck.get("sph", {})
     check_keys(ctx, st, ("alpha", "beta", "h_factor", "variable_h", "h_max", "eta2", "skin",
                           "continuity", "initial_density", "energy", "rz_form",
-                          "kinetics_density"), ["sph"])
+                          "kinetics_density", "gradient"), ["sph"])
     def sph_number(key, positive=False):
         return number(ctx, st, key, ["sph"], default_of(SPHSpec, key), positive=positive)
 
@@ -293,6 +296,7 @@ def problem_from_dict(deck: dict, source: str = "<deck>", text: str = "") -> Pro
         energy=sph_choice("energy", ENERGY_FORMS),
         rz_form=sph_choice("rz_form", RZ_FORMS),
         kinetics_density=sph_choice("kinetics_density", KINETICS_DENSITY),
+        gradient=sph_choice("gradient", GRADIENTS),
     )
     if sph.h_max < 1.0:
         raise ctx.error(["sph", "h_max"], f"= {sph.h_max}: the cap on h/h0 must be >= 1")
@@ -416,6 +420,10 @@ def problem_from_dict(deck: dict, source: str = "<deck>", text: str = "") -> Pro
     if run.device == "gpu" and sph.kinetics_density != "particle":
         raise ctx.error(["sph", "kinetics_density"], f"= \"{sph.kinetics_density}\": the "
                         "GPU backend has the paper's form only (\"particle\"); run on the CPU")
+    if sph.gradient != "kernel" and (run.device == "gpu" or domain.rz):
+        raise ctx.error(["sph", "gradient"], f"= \"{sph.gradient}\": the corrected gradient "
+                        "is built for planar SPH on the CPU; the GPU backend and RZ geometry "
+                        "have the paper's kernel gradient only (\"kernel\")")
     grid = _grid_spec(ctx, deck, run, domain, boundary, regions)
 
     return Problem(name=name, title=str(pt.get("title", name)), time=time, domain=domain,

@@ -24,6 +24,8 @@ ENERGY_FORMS = ("paper", "pdv")
 INITIAL_DENSITY = ("deck", "smoothed")
 #: ``[sph] kinetics_density``: the density the rate law sees (docs/method.md §4.4)
 KINETICS_DENSITY = ("particle", "smoothed")
+#: ``[sph] gradient``: the kernel gradient of eqs. (2)-(4) (docs/method.md §2.8)
+GRADIENTS = ("kernel", "corrected")
 #: ``[sph] rz_form``: the RZ sums (docs/method.md §9)
 RZ_FORMS = ("area", "ring")
 
@@ -136,6 +138,7 @@ class SPHSpec:
     energy: str = "paper"
     rz_form: str = "area"
     kinetics_density: str = "particle"
+    gradient: str = "kernel"
 
 
 @dataclass(frozen=True)

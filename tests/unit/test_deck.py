@@ -72,6 +72,9 @@ BAD = [
     (["sph.kinetics_density=kernel"], r"\[sph.kinetics_density\].*one of particle, smoothed"),
     (["sph.kinetics_density=smoothed", "run.device=gpu"],
      r"\[sph.kinetics_density\] = \"smoothed\": the GPU backend has the paper's form only"),
+    (["sph.gradient=renormalised"], r"\[sph.gradient\].*one of kernel, corrected"),
+    (["sph.gradient=corrected", "run.device=gpu"],
+     r"\[sph.gradient\] = \"corrected\": the corrected gradient is built for planar SPH"),
     # "²".isdigit() is true but it is no index (found by the hypothesis test)
     (["problem.²=1"], r"\[problem.²\] unknown key"),
     (["regions.²=1"], r"'²' is not an index"),
@@ -87,6 +90,8 @@ def test_bad_input_gives_deck_error(sets, pattern):
 def test_run_device_defaults_to_the_cpu():
     assert load_deck(P1).run.device == "cpu"
     assert load_deck(P1).sph.kinetics_density == "particle"  # the paper's form
+    assert load_deck(P1).sph.gradient == "kernel"  # the paper's form
+    assert load_deck(P1, ['sph.gradient="corrected"']).sph.gradient == "corrected"
     assert load_deck(P1, ['run.device="gpu"']).run.device == "gpu"
 
 

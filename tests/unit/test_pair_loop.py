@@ -31,8 +31,9 @@ def _w(r, h):
                     np.where(q < 2, s * 0.25 * (2 - q) ** 3, 0.0))
 
 
-def _reference(n, x, v, rho, p, c, h, m, alpha, beta, eta2, volume_form, pdv):
-    """drho, dU, dE, vsig of the first n particles, summing over all particles (O(N^2))."""
+def _reference(n, x, v, rho, p, c, h, m, alpha, beta, eta2, volume_form, pdv, lmat=None):
+    """drho, dU, dE, vsig of the first n particles, summing over all particles (O(N^2)).
+    With ``lmat`` (every particle's 2x2 L) the gradient is 1/2 (L_i + L_k) grad_i W_ik."""
     d = x[:n, None, :] - x[None, :, :]
     r = np.hypot(d[..., 0], d[..., 1])
     hi, hk = h[:n, None], h[None, :]
@@ -40,6 +41,8 @@ def _reference(n, x, v, rho, p, c, h, m, alpha, beta, eta2, volume_form, pdv):
     rs = np.where(inside, r, 1.0)
     dw = np.where(inside, 0.5 * (_dw(rs, hi) + _dw(rs, hk)) / rs, 0.0)
     g = dw[..., None] * d
+    if lmat is not None:
+        g = np.einsum("ikab,ikb->ika", 0.5 * (lmat[:n, None] + lmat[None, :]), g)
     dv = v[:n, None, :] - v[None, :, :]
     vg = np.sum(dv * g, axis=-1)
     vr = np.sum(dv * d, axis=-1)
@@ -96,7 +99,7 @@ def _kernel(n, x, v, rho, p, c, h, m, alpha, beta, eta2, volume_form, pdv, skin=
     strips = neighbors.strips(offsets, nbr, n)
     out = np.zeros(n), np.zeros((n, 2)), np.zeros(n), np.zeros(n)
     rates(n, _record(x, v, rho, p, c, h, m), offsets, nbr, strips, alpha, beta, eta2,
-          volume_form, pdv, np.zeros((n, 5)), *out)
+          volume_form, pdv, np.zeros((n, 5)), *out, False, classic.NO_CORRECTION)
     return out
 
 
@@ -206,3 +209,112 @@ def test_pack_mirrors_and_shifts_ghosts():
     va = np.concatenate([v, sign * v[src]])
     full = [np.concatenate([a, a[src]]) for a in (rho, p, c, h, m)]
     assert np.allclose(rec, _record(xa, va, *full), rtol=1e-15, atol=0)
+
+
+def _moments(n, x, rho, h, m):
+    """M_i = -sum_k V_k grad_i W_ik (x) (x_i - x_k) over all particles (O(N^2))."""
+    d = x[:n, None, :] - x[None, :, :]
+    r = np.hypot(d[..., 0], d[..., 1])
+    hi, hk = h[:n, None], h[None, :]
+    inside = (r < 2 * np.maximum(hi, hk)) & (r > 0)
+    rs = np.where(inside, r, 1.0)
+    dw = np.where(inside, 0.5 * (_dw(rs, hi) + _dw(rs, hk)) / rs, 0.0)
+    return -np.einsum("ik,ika,ikb->iab", m / rho * dw, d, d)
+
+
+def test_gradient_moments_match_all_pairs_sum():
+    n, x, v, rho, p, c, h, m = _cloud(8, 1600, 120)
+    offsets, nbr = neighbors.build(x, h, n, 0.04, half=True)
+    strips = neighbors.strips(offsets, nbr, n)
+    mom = np.zeros((n, 3))
+    classic.gradient_moments(n, _record(x, v, rho, p, c, h, m), offsets, nbr, strips, mom)
+    ref = _moments(n, x, rho, h, m)
+    for a, (i, j) in enumerate(((0, 0), (0, 1), (1, 1))):
+        assert np.max(np.abs(mom[:, a] - ref[:, i, j])) <= 1e-12 * np.abs(ref).max()
+
+
+def test_corrected_rates_match_all_pairs_sum_and_conserve():
+    """``rates`` with an L per record row against the O(N^2) sum with 1/2 (L_i + L_k) grad W;
+    without ghosts, the pair terms conserve momentum and total energy to round-off."""
+    n, x, v, rho, p, c, h, m = _cloud(9, 1600, 120)
+    rng = np.random.default_rng(10)
+    total = len(x)
+    lm = np.eye(2) + 0.2 * rng.normal(size=(total, 2, 2))
+    lm = 0.5 * (lm + lm.transpose(0, 2, 1))
+    lrec = np.stack([lm[:, 0, 0], lm[:, 0, 1], lm[:, 1, 1]], axis=1)
+    for nn in (n, total):  # with ghosts acting on the reals; every particle real
+        offsets, nbr = neighbors.build(x, h, nn, 0.04, half=True)
+        strips = neighbors.strips(offsets, nbr, nn)
+        got = np.zeros(nn), np.zeros((nn, 2)), np.zeros(nn), np.zeros(nn)
+        rates(nn, _record(x, v, rho, p, c, h, m), offsets, nbr, strips, 1.0, 2.0, 0.01, False,
+              False, np.zeros((nn, 5)), *got, False, lrec)
+        ref = _reference(nn, x, v, rho, p, c, h, m, 1.0, 2.0, 0.01, False, False, lm)
+        for a, b in zip(got, ref, strict=True):
+            assert np.max(np.abs(a - b)) <= 1e-12 * np.max(np.abs(b))
+    drho, dv, de, _ = got
+    force = np.abs(m[:, None] * dv).sum(axis=0)
+    assert np.all(np.abs((m[:, None] * dv).sum(axis=0)) <= 1e-12 * force)
+    power = np.sum(m * (de + np.sum(v * dv, axis=1)))
+    assert abs(power) <= 1e-12 * np.sum(np.abs(m * de))
+
+
+def test_corrected_divergence_is_exact_on_a_strained_lattice():
+    """First-order consistency: on a lattice compressed in x (dx = 0.08, dy = 0.1,
+    h = 0.133) the paper's kernel sum gets the velocity divergence of a linear field wrong
+    by the lattice sum (0.1-1.5 %); with ``gradient_correction`` eq. (2) gives
+    drho/dt = -rho div U to round-off wherever the whole kernel of a particle and of its
+    neighbours lies inside the lattice."""
+    nx, ny, dx, dy, h0 = 40, 32, 0.08, 0.1, 0.133
+    g = np.stack(np.meshgrid((np.arange(nx) + 0.5) * dx, (np.arange(ny) + 0.5) * dy,
+                             indexing="ij"), -1).reshape(-1, 2)
+    n = len(g)
+    a = np.array([[-0.7, 0.3], [0.2, -0.4]])
+    v = g @ a.T
+    rho = np.full(n, 1.9)
+    m = rho * dx * dy
+    h = np.full(n, h0)
+    p, c = np.ones(n), np.ones(n)
+    offsets, nbr = neighbors.build(g, h, n, 0.04, half=True)
+    strips = neighbors.strips(offsets, nbr, n)
+    rec = _record(g, v, rho, p, c, h, m)
+    mom, lrec = np.zeros((n, 3)), np.zeros((n, 3))
+    none = np.zeros(0, dtype=np.int64)
+    classic.gradient_correction(n, rec, offsets, nbr, strips, none, np.zeros((0, 2)), mom,
+                                lrec)
+    deep = ((g[:, 0] > 4.2 * h0) & (g[:, 0] < nx * dx - 4.2 * h0)
+            & (g[:, 1] > 4.2 * h0) & (g[:, 1] < ny * dy - 4.2 * h0))
+    assert deep.sum() > 100
+    exact = -rho * np.trace(a)
+    out = {}
+    for name, lr in (("kernel", classic.NO_CORRECTION), ("corrected", lrec)):
+        drho = np.zeros(n)
+        rates(n, rec, offsets, nbr, strips, 0.0, 0.0, 0.01, False, False, np.zeros((n, 5)),
+              drho, np.zeros((n, 2)), np.zeros(n), np.zeros(n), False, lr)
+        out[name] = np.max(np.abs(drho[deep] / exact[deep] - 1))
+    assert out["kernel"] > 1e-3  # 1.4e-3 here (h = 1.66 dx along x, 1.33 dy along y)
+    assert out["corrected"] < 1e-12
+    # at the lattice's edge the kernel is cut: the paper's gradient there (L = I)
+    edge = (g[:, 0] < 0.5 * dx) & (g[:, 1] > 4 * h0) & (g[:, 1] < ny * dy - 4 * h0)
+    assert np.all(lrec[edge] == np.array([1.0, 0.0, 1.0]))
+
+
+def test_correction_blend_and_ghost_images():
+    """L = M^-1 for a filled kernel, I where M's smallest eigenvalue is at or below
+    FULL_KERNEL[0], linear in between; a mirror ghost's L is S L S."""
+    lo, hi = classic.FULL_KERNEL
+    full = np.array([[1.02, 0.03], [0.03, 0.97]])
+    cut = np.array([[0.5, 0.0], [0.0, 0.9]])
+    mid_l = 0.5 * (lo + hi)
+    mid = np.array([[mid_l, 0.0], [0.0, 1.0]])
+    mom = np.array([[m[0, 0], m[0, 1], m[1, 1]] for m in (full, cut, mid)])
+    src = np.array([0, 0])
+    sign = np.array([[-1.0, 1.0], [1.0, 1.0]])
+    lrec = np.zeros((5, 3))
+    classic.correction_record(3, mom, src, sign, lo, hi, lrec)
+    inv = np.linalg.inv(full)
+    np.testing.assert_allclose(lrec[0], [inv[0, 0], inv[0, 1], inv[1, 1]], rtol=1e-14)
+    np.testing.assert_array_equal(lrec[1], [1.0, 0.0, 1.0])
+    want = 0.5 * np.linalg.inv(mid) + 0.5 * np.eye(2)
+    np.testing.assert_allclose(lrec[2], [want[0, 0], want[0, 1], want[1, 1]], rtol=1e-14)
+    np.testing.assert_array_equal(lrec[3], lrec[0] * [1, -1, 1])
+    np.testing.assert_array_equal(lrec[4], lrec[0])

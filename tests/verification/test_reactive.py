@@ -134,29 +134,49 @@ def test_strong_shock_builds_cj_detonation(tmp_path, he):
     assert abs(speed / 7.58 - 1) < 0.02, speed
 
 
-def test_run_distance_sph_matches_grid_code():
-    """Problem 2 at U = 1 km/s (about 13.5 GPa in LX-17, I&G 1997), n = 600: the SPH run
-    distance agrees with the 1D Lagrangian code's (same deck, EOS and kinetics modules) within
-    10 % (measured 4.68 mm and 4.66 mm)."""
+def test_run_distance_sph_converges_onto_the_grid_code():
+    """Problem 2's deck at U = 1 km/s (about 13.5 GPa in LX-17, I&G 1997): the SPH run distance
+    against the 1D Lagrangian code's (same deck, EOS and kinetics modules) at n = 600 and
+    1500.  SPH's resolution error (x* long: its shock is smeared over 4 h, which delays the
+    ignition) falls by more than half, and at n = 1500 SPH is within 5 % (measured 4.923 mm
+    against 4.400 mm at n = 600, 1.119; 4.642 mm against 4.492 mm at n = 1500, 1.033;
+    docs/verification/p2_sph_vs_grid.md §9)."""
     from detsph.workflows.verify import p2_xstar
 
-    sph = p2_xstar(1.0, 600, code="sph")
-    grid = p2_xstar(1.0, 600, code="grid")
-    assert abs(grid["energy"]) < 1e-10
-    assert abs(sph["xstar"] / grid["xstar"] - 1) < 0.10, (sph, grid)
-    assert 3.0 < grid["xstar"] < 7.0
+    gap = {}
+    for n in (600, 1500):
+        sph = p2_xstar(1.0, n, code="sph")
+        grid = p2_xstar(1.0, n, code="grid")
+        assert abs(grid["energy"]) < 1e-10 and abs(sph["energy"]) < 1e-4
+        assert 3.0 < grid["xstar"] < 7.0
+        gap[n] = sph["xstar"] / grid["xstar"] - 1
+    assert abs(gap[1500]) < 0.5 * abs(gap[600]) and abs(gap[1500]) < 0.05, gap
 
 
-def test_smoothed_kinetics_density_puts_sph_on_the_grid_code():
-    """``[sph] kinetics_density = "smoothed"`` (docs/method.md §4.4): problem 2 at
-    U = 0.85 km/s, I&G LX-17, n = 1500.  The I&G rate law on the kernel estimate of the
-    reactant density gives the 1D grid code's run distance within 3 % (measured 8.713 mm
-    against 8.776 mm; on the particle's own density SPH runs 6 % short, 8.250 mm:
-    docs/verification/p2_sph_vs_grid.md §6)."""
+def test_corrected_gradient_puts_sph_on_the_grid_code():
+    """Problem 2's deck (``[sph] gradient = "corrected"``, docs/method.md §2.8) at
+    U = 0.85 km/s, I&G LX-17, n = 1500: SPH's run distance is the 1D grid code's within 3 %
+    (measured 8.870 mm against 8.776 mm).  With the paper's kernel gradient the SPH shock is
+    1.7 % too strong and x* 6 % short, 8.250 mm (docs/verification/p2_sph_vs_grid.md §7, §9)."""
     from detsph.workflows.verify import p2_xstar
 
     grid = p2_xstar(0.85, 1500, code="grid")["xstar"]
-    smoothed = p2_xstar(0.85, 1500, code="sph", sets=("sph.kinetics_density='smoothed'",))
+    sph = p2_xstar(0.85, 1500, code="sph")
+    assert abs(sph["xstar"] / grid - 1) < 0.03, (sph, grid)
+    assert abs(sph["energy"]) < 1e-4
+
+
+def test_smoothed_kinetics_density_puts_sph_on_the_grid_code():
+    """``[sph] kinetics_density = "smoothed"`` (docs/method.md §4.4) with the paper's kernel
+    gradient: problem 2 at U = 0.85 km/s, I&G LX-17, n = 1500.  The I&G rate law on the kernel
+    estimate of the reactant density gives the 1D grid code's run distance within 3 %
+    (measured 8.713 mm against 8.776 mm; on the particle's own density SPH runs 6 % short,
+    8.250 mm: docs/verification/p2_sph_vs_grid.md §6)."""
+    from detsph.workflows.verify import p2_xstar
+
+    grid = p2_xstar(0.85, 1500, code="grid")["xstar"]
+    smoothed = p2_xstar(0.85, 1500, code="sph", sets=("sph.kinetics_density='smoothed'",
+                                                       "sph.gradient='kernel'"))
     assert abs(smoothed["xstar"] / grid - 1) < 0.03, (smoothed, grid)
     assert abs(smoothed["energy"]) < 1e-4
 

@@ -19,7 +19,7 @@ FIELDS = ("x", "v", "rho", "p", "e", "W", "h", "id", "material", "t_light", "p_f
 
 #: programmed burn (problem 1), reactive MK-R kinetics (problem 2 with its front memory and
 #: the kinetics stage's burn-rate limiter, which the checkpoint must carry), and I&G with the
-#: smoothed kinetics density
+#: smoothed kinetics density (both problem-2 cases with the deck's corrected gradient)
 RESTART_CASES = {
     "p1": ("p1", ["resolution.n=200",
                   "output.times=['0.5 us', '1 us', '1.5 us', '2 us', '2.5 us']"]),

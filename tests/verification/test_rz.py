@@ -92,6 +92,10 @@ def test_rz_deck_rules():
     d["run"] = {"device": "gpu"}
     with pytest.raises(DeckError, match="CPU only"):
         problem_from_dict(d)
+    d = _deck(geometry="rz")
+    d["sph"] = {"gradient": "corrected"}
+    with pytest.raises(DeckError, match=r"\[sph.gradient\].*RZ geometry"):
+        problem_from_dict(d)
 
 
 def test_rz_ring_masses_and_rest_state():

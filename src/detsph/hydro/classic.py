@@ -45,6 +45,8 @@ X, Y, VX, VY, RHO, PRHO2, C, H, M, HINV = range(len(REC_FIELDS))
 #: accumulator columns: density rate, acceleration (x, y), energy rate, max |mu|; the RZ ring
 #: loop adds the hoop sum
 NACC, NACC_RZ = 5, 6
+#: the ``lrec`` of ``rates`` without the gradient correction (the paper's form)
+NO_CORRECTION = np.zeros((0, 3))
 
 
 @njit(inline="always")
@@ -128,9 +130,25 @@ def signal_speed(vx, vy, c, alpha, beta, mu_max):
 
 
 @njit(inline="always")
-def _pairs_of(i, n, rec, offsets, nbr, alpha, beta, eta2, volume_form, pdv_energy, acc):
+def corrected_gradient(lrec, i, j, gx, gy, dvx, dvy):
+    """The corrected gradient of a pair, 1/2 (L_i + L_j) grad_i W_ik (``[sph] gradient =
+    "corrected"``, ``gradient_correction``; ``lrec`` rows (L_xx, L_xy, L_yy) of the record's
+    particles), and U_ik . that gradient.  Antisymmetric in i, k like grad_i W_ik, so the pair
+    terms keep momentum and total energy to round-off."""
+    axx = 0.5 * (lrec[i, 0] + lrec[j, 0])
+    axy = 0.5 * (lrec[i, 1] + lrec[j, 1])
+    ayy = 0.5 * (lrec[i, 2] + lrec[j, 2])
+    cx = axx * gx + axy * gy
+    cy = axy * gx + ayy * gy
+    return cx, cy, dvx * cx + dvy * cy
+
+
+@njit(inline="always")
+def _pairs_of(i, n, rec, offsets, nbr, alpha, beta, eta2, volume_form, pdv_energy, acc,
+              corrected, lrec):
     """The pairs particle i lists (j > i: every pair once), added to both particles; a ghost
-    (j >= n) only acts on i."""
+    (j >= n) only acts on i.  With ``corrected`` the kernel gradient is replaced by
+    ``corrected_gradient``."""
     xi, yi, vxi, vyi = rec[i, X], rec[i, Y], rec[i, VX], rec[i, VY]
     rhoi, pri, ci, hi, mi, hii = rec[i, RHO], rec[i, PRHO2], rec[i, C], rec[i, H], rec[i, M], \
         rec[i, HINV]
@@ -145,6 +163,9 @@ def _pairs_of(i, n, rec, offsets, nbr, alpha, beta, eta2, volume_form, pdv_energ
                                                               rhoi, ci, pri, alpha, beta, eta2)
         if not ok:
             continue
+        if corrected:
+            gx, gy, vg = corrected_gradient(lrec, i, j, gx, gy, vxi - rec[j, VX],
+                                            vyi - rec[j, VY])
         dr, de = pair_rates(mj, rhoj, pri, qv, pq, vg, volume_form, pdv_energy)
         sr += dr
         ax -= mj * pq * gx
@@ -214,7 +235,7 @@ def _pairs_of_rz(i, n, rec, offsets, nbr, alpha, beta, eta2, volume_form, pdv_en
 
 @njit(parallel=True)
 def rates(n, rec, offsets, nbr, strips, alpha, beta, eta2, volume_form, pdv_energy, acc,
-          drho, dv, de, vsig, rz=False):
+          drho, dv, de, vsig, rz, lrec):
     """Rates of the first n particles from the record ``rec`` of all (real + ghost) particles.
 
     ``offsets, nbr`` is the half list and ``strips`` its colouring (``neighbors``): each
@@ -226,7 +247,12 @@ def rates(n, rec, offsets, nbr, strips, alpha, beta, eta2, volume_form, pdv_ener
     Energy: eq. (4), 1/2 sum m_k (P_i/rho_i^2 + P_k/rho_k^2 + q_ik) U_ik . grad W, or with
     ``pdv_energy`` 1/2 sum m_k (2 P_i/rho_i^2 + q_ik) U_ik . grad W (Monaghan 1992, ARAA 30,
     eq. 2.25 form): the same total energy (swap i, k in the double sum), but no pdV work on a
-    particle whose own pressure is zero."""
+    particle whose own pressure is zero.
+
+    A non-empty ``lrec`` (rows of the record: L_xx, L_xy, L_yy; ``gradient_correction``)
+    replaces every kernel gradient by the corrected one (``corrected_gradient``; planar
+    only); ``NO_CORRECTION`` is the paper's kernel gradient."""
+    corrected = lrec.shape[0] > 0
     for i in prange(n):
         for a in range(acc.shape[1]):
             acc[i, a] = 0.0
@@ -240,7 +266,7 @@ def rates(n, rec, offsets, nbr, strips, alpha, beta, eta2, volume_form, pdv_ener
                                  pdv_energy, acc)
                 else:
                     _pairs_of(i, n, rec, offsets, nbr, alpha, beta, eta2, volume_form,
-                              pdv_energy, acc)
+                              pdv_energy, acc, corrected, lrec)
     for i in prange(n):
         drho[i] = rec[i, RHO] * acc[i, 0] if volume_form else acc[i, 0]
         dv[i, 0] = acc[i, 1]
@@ -255,6 +281,101 @@ def rates(n, rec, offsets, nbr, strips, alpha, beta, eta2, volume_form, pdv_ener
             de[i] -= rec[i, PRHO2] * f * vr
             drho[i] -= f * vr
         vsig[i] = signal_speed(rec[i, VX], rec[i, VY], rec[i, C], alpha, beta, acc[i, 4])
+
+
+#: the ramp of the correction's weight in the smallest eigenvalue of M_i [rec]
+#: (``gradient_correction``): none at or below the first, full at or above the second
+FULL_KERNEL = (0.75, 0.9)
+
+
+@njit(parallel=True)
+def gradient_moments(n, rec, offsets, nbr, strips, mom):
+    """mom_i = (M_xx, M_xy, M_yy) of the symmetric matrix
+
+        M_i = - sum_k V_k grad_i W_ik (x) (x_i - x_k),      V_k = m_k / rho_k,
+
+    over the real and ghost neighbours of every real particle: the SPH estimate of the
+    gradient of x, the identity for an exact kernel sum.  Half list and strips as in
+    ``rates``."""
+    for i in prange(n):
+        for a in range(3):
+            mom[i, a] = 0.0
+    ns = strips.shape[0] - 1
+    for parity in range(2):
+        for k in prange((ns - parity + 1) // 2):
+            s = 2 * k + parity
+            for i in range(strips[s], strips[s + 1]):
+                xi, yi, hi, hii = rec[i, X], rec[i, Y], rec[i, H], rec[i, HINV]
+                vi = rec[i, M] / rec[i, RHO]
+                sxx = 0.0
+                sxy = 0.0
+                syy = 0.0
+                for q in range(offsets[i], offsets[i + 1]):
+                    j = nbr[q]
+                    dx = xi - rec[j, X]
+                    dy = yi - rec[j, Y]
+                    r2 = dx * dx + dy * dy
+                    rc = SUPPORT * max(hi, rec[j, H])
+                    if r2 >= rc * rc or r2 == 0.0:
+                        continue
+                    rinv = 1.0 / math.sqrt(r2)
+                    dw = -dw_sym_inv(r2 * rinv, hii, rec[j, HINV]) * rinv
+                    cxx, cxy, cyy = dw * dx * dx, dw * dx * dy, dw * dy * dy
+                    vj = rec[j, M] / rec[j, RHO]
+                    sxx += vj * cxx
+                    sxy += vj * cxy
+                    syy += vj * cyy
+                    if j < n:
+                        mom[j, 0] += vi * cxx
+                        mom[j, 1] += vi * cxy
+                        mom[j, 2] += vi * cyy
+                mom[i, 0] += sxx
+                mom[i, 1] += sxy
+                mom[i, 2] += syy
+
+
+@njit(inline="always")
+def correction_of(mxx, mxy, myy, lo, hi):
+    """L = phi M^-1 + (1 - phi) I for one particle's M (``gradient_moments``), phi rising
+    linearly from 0 to 1 as M's smallest eigenvalue goes from ``lo`` to ``hi``
+    (``FULL_KERNEL``): the full correction where the kernel is filled, the paper's gradient
+    where it is cut (a free surface, a torn or isolated particle)."""
+    tr = 0.5 * (mxx + myy)
+    lam = tr - math.sqrt(0.25 * (mxx - myy) ** 2 + mxy * mxy)
+    phi = min(1.0, max(0.0, (lam - lo) / (hi - lo)))
+    if phi == 0.0:
+        return 1.0, 0.0, 1.0
+    det = mxx * myy - mxy * mxy
+    return (phi * myy / det + 1.0 - phi, -phi * mxy / det, phi * mxx / det + 1.0 - phi)
+
+
+@njit(parallel=True)
+def correction_record(n, mom, src, sign, lo, hi, lrec):
+    """``lrec`` rows (L_xx, L_xy, L_yy) of the record's real particles (``correction_of``)
+    and ghosts: a ghost's L is its source's seen through the image, S L S with S =
+    diag(sign) (the image of a mirror sees the mirrored neighbourhood; a periodic image, the
+    same)."""
+    for i in prange(n):
+        lrec[i, 0], lrec[i, 1], lrec[i, 2] = correction_of(mom[i, 0], mom[i, 1], mom[i, 2], lo,
+                                                           hi)
+    for k in prange(src.shape[0]):
+        i = src[k]
+        lrec[n + k, 0] = lrec[i, 0]
+        lrec[n + k, 1] = sign[k, 0] * sign[k, 1] * lrec[i, 1]
+        lrec[n + k, 2] = lrec[i, 2]
+
+
+def gradient_correction(n, rec, offsets, nbr, strips, src, sign, mom, lrec):
+    """The corrected kernel gradients of ``[sph] gradient = "corrected"`` (docs/method.md
+    §2.8; an option beyond the paper): every grad_i W_ik of eqs. (2)-(4) becomes
+    1/2 (L_i + L_k) grad_i W_ik with L_i = M_i^-1 (``gradient_moments``), the first-order
+    correction of Randles & Libersky (Comput. Methods Appl. Mech. Engrg. 139, 1996) and Bonet
+    & Lok (Comput. Methods Appl. Mech. Engrg. 180, 1999), symmetrised so that each pair term
+    stays antisymmetric.  Where L_i = L_k the velocity divergence of eq. (2) is exact for a
+    linear velocity field, which the kernel sum is not on a lattice (at h = 1.33 dx,
+    -sum V x dW/dx = 1.0145).  ``mom`` (n, 3) and ``lrec`` (rows of ``rec``, 3) are filled."""
+    gradient_moments(n, rec, offsets, nbr, strips, mom)
+    correction_record(n, mom, src, sign, FULL_KERNEL[0], FULL_KERNEL[1], lrec)
 
 
 @njit(parallel=True)

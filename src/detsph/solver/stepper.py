@@ -231,6 +231,7 @@ class HydroStage(Stage, ABC):
         self.alpha, self.beta, self.eta2 = sph.alpha, sph.beta, sph.eta2
         self.volume_form = sph.continuity == "volume"
         self.pdv_energy = sph.energy == "pdv"
+        self.corrected = sph.gradient == "corrected"
         self.skin = sph.skin * float(p.h0.max())
         self.cfl, self.force_factor = problem.time.cfl, problem.time.force_factor
 
@@ -283,6 +284,8 @@ class ClassicHydro(HydroStage):
         n = p.n
         self.f0, self.f1 = Rates(n), Rates(n)
         self.acc = np.zeros((n, classic.NACC))
+        # the gradient moments of ``[sph] gradient = "corrected"`` (``hydro.classic``)
+        self.mom = np.zeros((n, 3)) if self.corrected else None
         self.cap = 32  # the row width of the neighbour search (grows to the widest row)
         self.list_size = 0  # the last list's length (the next build's first buffer size)
         self._y0 = (np.zeros((n, 2)), np.zeros((n, 2)), np.zeros(n), np.zeros(n))
@@ -314,6 +317,7 @@ class ClassicHydro(HydroStage):
             xa, ha = self._ghosts(reach)
         total = p.n + self.src.shape[0]
         self.rec = np.empty((total, len(classic.REC_FIELDS)))
+        self.lrec = np.empty((total, 3)) if self.corrected else classic.NO_CORRECTION
         self._fill()
         self.offsets, self.nbr, width = neighbors.build_half(
             xa, ha, p.n, self.skin, g, ordered=reorder, cap=self.cap,
@@ -358,9 +362,13 @@ class ClassicHydro(HydroStage):
         t0 = clock.now()
         self._fill()
         t0 = clock.lap("ghosts", t0)
-        classic.rates(self.state.p.n, self.rec, self.offsets, self.nbr, self.strips, self.alpha,
+        n = self.state.p.n
+        if self.corrected:
+            classic.gradient_correction(n, self.rec, self.offsets, self.nbr, self.strips,
+                                        self.src, self.sign, self.mom, self.lrec)
+        classic.rates(n, self.rec, self.offsets, self.nbr, self.strips, self.alpha,
                       self.beta, self.eta2, self.volume_form, self.pdv_energy, self.acc,
-                      f.drho, f.dv, f.de, f.vsig, self.rz)
+                      f.drho, f.dv, f.de, f.vsig, self.rz, self.lrec)
         clock.lap("rates", t0)
         return f
 
