@@ -31,15 +31,23 @@ def _w(r, h):
                     np.where(q < 2, s * 0.25 * (2 - q) ** 3, 0.0))
 
 
-def _reference(n, x, v, rho, p, c, h, m, alpha, beta, eta2, volume_form, pdv, lmat=None):
-    """drho, dU, dE, vsig of the first n particles, summing over all particles (O(N^2)).
-    With ``lmat`` (every particle's 2x2 L) the gradient is 1/2 (L_i + L_k) grad_i W_ik."""
+def _pairs(n, x, h):
+    """x_i - x_k, r_ik, the interacting pairs and dW/dr / r (symmetrised) of the first n
+    particles against all (O(N^2))."""
     d = x[:n, None, :] - x[None, :, :]
     r = np.hypot(d[..., 0], d[..., 1])
     hi, hk = h[:n, None], h[None, :]
     inside = (r < 2 * np.maximum(hi, hk)) & (r > 0)
     rs = np.where(inside, r, 1.0)
     dw = np.where(inside, 0.5 * (_dw(rs, hi) + _dw(rs, hk)) / rs, 0.0)
+    return d, r, inside, dw
+
+
+def _reference(n, x, v, rho, p, c, h, m, alpha, beta, eta2, volume_form, pdv, lmat=None):
+    """drho, dU, dE, vsig of the first n particles, summing over all particles (O(N^2)).
+    With ``lmat`` (every particle's 2x2 L) the gradient is 1/2 (L_i + L_k) grad_i W_ik."""
+    d, r, inside, dw = _pairs(n, x, h)
+    hi, hk = h[:n, None], h[None, :]
     g = dw[..., None] * d
     if lmat is not None:
         g = np.einsum("ikab,ikb->ika", 0.5 * (lmat[:n, None] + lmat[None, :]), g)
@@ -213,12 +221,7 @@ def test_pack_mirrors_and_shifts_ghosts():
 
 def _moments(n, x, rho, h, m):
     """M_i = -sum_k V_k grad_i W_ik (x) (x_i - x_k) over all particles (O(N^2))."""
-    d = x[:n, None, :] - x[None, :, :]
-    r = np.hypot(d[..., 0], d[..., 1])
-    hi, hk = h[:n, None], h[None, :]
-    inside = (r < 2 * np.maximum(hi, hk)) & (r > 0)
-    rs = np.where(inside, r, 1.0)
-    dw = np.where(inside, 0.5 * (_dw(rs, hi) + _dw(rs, hk)) / rs, 0.0)
+    d, _, _, dw = _pairs(n, x, h)
     return -np.einsum("ik,ika,ikb->iab", m / rho * dw, d, d)
 
 
