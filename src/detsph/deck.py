@@ -423,7 +423,8 @@ def problem_from_dict(deck: dict, source: str = "<deck>", text: str = "") -> Pro
     if sph.gradient != "kernel" and (run.device == "gpu" or domain.rz):
         raise ctx.error(["sph", "gradient"], f"= \"{sph.gradient}\": the corrected gradient "
                         "is built for planar SPH on the CPU; the GPU backend and RZ geometry "
-                        "have the paper's kernel gradient only (\"kernel\")")
+                        "have the paper's kernel gradient only (run on the CPU, or add "
+                        "--set sph.gradient=kernel)")
     grid = _grid_spec(ctx, deck, run, domain, boundary, regions)
 
     return Problem(name=name, title=str(pt.get("title", name)), time=time, domain=domain,

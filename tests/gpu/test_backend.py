@@ -65,7 +65,9 @@ _record()
 
 
 def _deck(name, sets, device):
-    return detsph.load_deck(name, [*sets, f'run.device="{device}"'])
+    """The deck on ``device``, with the paper's kernel gradient (the GPU backend has no other;
+    problem 2's deck turns the corrected gradient on, docs/method.md §2.8)."""
+    return detsph.load_deck(name, [*sets, 'sph.gradient="kernel"', f'run.device="{device}"'])
 
 
 def _state(sim):
