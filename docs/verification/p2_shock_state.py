@@ -1,4 +1,5 @@
-"""The inert shocked state of problem 2 in SPH and in the 1D grid code (p2_sph_vs_grid.md §7).
+"""The inert shocked state of problem 2 in SPH and in the 1D grid code (p2_sph_vs_grid.md §7
+with the paper's kernel gradient, ``sph.gradient='kernel'``; §9 with the deck's corrected one).
 
     python docs/verification/p2_shock_state.py screen U N H_FACTOR sph|grid [KEY=VALUE ...]
     python docs/verification/p2_shock_state.py self N H_FACTOR sph [KEY=VALUE ...]
