@@ -24,6 +24,12 @@ def test_run_writes_the_output_contract(tmp_path):
     # the whole process's peak memory, per particle too (Python and the kernels included)
     assert man["peak_rss_bytes"] > 10e6
     assert man["peak_rss_bytes_per_particle"] == man["peak_rss_bytes"] / 600
+    # where the wall time went: the parts are timed without overlap (the rest, "other", is
+    # never negative) and account for most of the wall time
+    prof = man["profile_s"]
+    assert set(prof) >= {"neighbours", "rates", "eos", "integrate", "output", "other"}
+    assert prof["rates"] > 0 and prof["output"] > 0
+    assert -1e-3 <= prof["other"] < 0.5 * man["wall_s"]
     deck = tomllib.loads((out / "deck.toml").read_text())
     assert deck["resolution"]["n"] == 150
     assert deck["materials"]["he"]["eos"]["gamma"] == 2.963158  # shipped set written in full
@@ -39,6 +45,7 @@ def test_run_writes_the_output_contract(tmp_path):
     assert r.returncode == 2 and "Traceback" not in r.stderr
     r = _cli("info", str(out))
     assert r.returncode == 0 and "snap_00002.h5" in r.stdout
+    assert re.search(r"where the wall time went: .*rates \d+ %", r.stdout)
     r = _cli("plot", str(out), "--field", "p", "--output", str(tmp_path / "p.png"))
     assert r.returncode == 0 and (tmp_path / "p.png").stat().st_size > 1000
 

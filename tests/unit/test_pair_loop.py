@@ -98,7 +98,8 @@ def _cloud(seed, n_real, n_ghost):
 def _record(x, v, rho, p, c, h, m):
     """The pair loop's record, column by column (``classic.REC_FIELDS``)."""
     cols = {"x": x[:, 0], "y": x[:, 1], "vx": v[:, 0], "vy": v[:, 1], "rho": rho,
-            "p/rho^2": p / rho**2, "c": c, "h": h, "m": m, "1/h": 1 / h}
+            "p/rho^2": p / rho**2, "c": c, "h": h, "m": m, "1/h": 1 / h,
+            "sigma/h^3": 1 / (0.7 * np.pi * h**3), "(2h)^2": (2 * h) ** 2}
     return np.stack([cols[k] for k in classic.REC_FIELDS], axis=1)
 
 

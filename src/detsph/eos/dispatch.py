@@ -37,9 +37,10 @@ JWL = KINDS["jwl"]
 assert all(len(m.PARAMS) <= NPAR for m in MODULES)
 
 
-@njit
+@njit(inline="always")
 def state(kind: int, par, pmin: float, rho: float, e: float):
-    """Pressure and sound speed of one particle; pressure floored at the tension limit pmin."""
+    """Pressure and sound speed of one particle; pressure floored at the tension limit pmin.
+    Inlined into the per-particle loops (a call per particle cost as much as a JWL state)."""
     if kind == POLYTROPIC:
         p = polytropic.pressure(rho, e, par)
         c = polytropic.sound_speed(rho, e, par)

@@ -80,17 +80,25 @@ def _wood(rho, phi, W, p_r, c_r, c_p):
     return math.sqrt(1.0 / (rho * inv))
 
 
-@njit
+@njit(inline="always")
 def solve(par, pmin, rho, e, W, phi0, er0):
     """Mixture state: (p, c, phi, e_r, ok).  phi0, er0: warm start (phi0 outside (0, 1):
-    none)."""
-    k_r, pr_, k_p, pp_ = _phases(par)
+    none).  A pure phase is evaluated in place (inlined into the caller's loop: most
+    particles of a reacting explosive are unreacted or burnt); a mixed particle calls the
+    equilibrium solve, ``solve_mixed``."""
     if W >= 1.0 - W_PURE:
-        p, c = state(k_r, pr_, pmin, rho, e)
+        p, c = state(int(par[KIND_R]), par[REACTANT:REACTANT + NPAR], pmin, rho, e)
         return p, c, 1.0, e, True
     if W <= W_PURE:
-        p, c = state(k_p, pp_, pmin, rho, e)
+        p, c = state(int(par[KIND_P]), par[PRODUCTS:PRODUCTS + NPAR], pmin, rho, e)
         return p, c, 0.0, er0 if math.isfinite(er0) else e, True
+    return solve_mixed(par, pmin, rho, e, W, phi0, er0)
+
+
+@njit
+def solve_mixed(par, pmin, rho, e, W, phi0, er0):
+    """``solve`` for W_PURE < W < 1 - W_PURE: the guarded Newton iteration of the module
+    docstring."""
     phi = phi0 if (phi0 > 0.0 and phi0 < 1.0) else W
     er = er0 if math.isfinite(er0) else e
     if phi0 >= 1.0:

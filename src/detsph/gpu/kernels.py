@@ -36,7 +36,9 @@ from ..eos import update_one
 from ..hydro.classic import (
     HINV,
     PRHO2,
+    RC2,
     RHO,
+    SK,
     VX,
     VY,
     H,
@@ -398,6 +400,8 @@ def k_rates(n, rec, nbr, count, alpha, beta, eta2, volume_form, pdv_energy, drho
     ci = rec[i, CS]
     hi = rec[i, H]
     hii = rec[i, HINV]
+    si = rec[i, SK]
+    rci = rec[i, RC2]
     sr = 0.0
     ax = 0.0
     ay = 0.0
@@ -405,8 +409,8 @@ def k_rates(n, rec, nbr, count, alpha, beta, eta2, volume_form, pdv_energy, drho
     mui = 0.0
     for q in range(count[i]):
         ok, mj, rhoj, prj, gx, gy, vg, qv, pq, mu = pair_with(_a(rec), nbr[q, i], xi, yi, vxi,
-                                                              vyi, hi, hii, rhoi, ci, pri,
-                                                              alpha, beta, eta2)
+                                                              vyi, hi, hii, si, rci, rhoi, ci,
+                                                              pri, alpha, beta, eta2)
         if not ok:
             continue
         dr, dq = pair_rates(mj, rhoj, pri, qv, pq, vg, volume_form, pdv_energy)

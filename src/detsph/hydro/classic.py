@@ -35,13 +35,14 @@ import math
 import numpy as np
 
 from ..jit import njit, prange
-from ..kernels import SUPPORT, dw_sym_inv, w_sym
+from ..kernels import SUPPORT, dw_sym_inv, dw_sym_scaled, kernel_scale, w_sym
 from .rz import ring_radius, rz_pair
 from .viscosity import monaghan
 
 #: the columns of the pair loop's particle record
-REC_FIELDS = ("x", "y", "vx", "vy", "rho", "p/rho^2", "c", "h", "m", "1/h")
-X, Y, VX, VY, RHO, PRHO2, C, H, M, HINV = range(len(REC_FIELDS))
+REC_FIELDS = ("x", "y", "vx", "vy", "rho", "p/rho^2", "c", "h", "m", "1/h", "sigma/h^3",
+              "(2h)^2")
+X, Y, VX, VY, RHO, PRHO2, C, H, M, HINV, SK, RC2 = range(len(REC_FIELDS))
 #: accumulator columns: density rate, acceleration (x, y), energy rate, max |mu|; the RZ ring
 #: loop adds the hoop sum
 NACC, NACC_RZ = 5, 6
@@ -60,7 +61,11 @@ def _row(rec, r, x, y, vx, vy, rho, p, c, h, m):
     rec[r, C] = c
     rec[r, H] = h
     rec[r, M] = m
-    rec[r, HINV] = 1.0 / h
+    hinv = 1.0 / h
+    rec[r, HINV] = hinv
+    rec[r, SK] = kernel_scale(hinv)
+    rc = SUPPORT * h
+    rec[r, RC2] = rc * rc
 
 
 @njit(parallel=True)
@@ -78,14 +83,15 @@ def pack(n, x, v, rho, p, c, h, m, src, sign, off, rec):
 
 
 @njit(inline="always")
-def pair(dx, dy, r2, dvx, dvy, hi, hj, hii, hij, rhoi, rhoj, ci, cj, pri, prj, alpha, beta,
-         eta2):
-    """One interacting pair seen from i (dx = x_i - x_k, dv = U_i - U_k, r2 = |dx|^2 > 0):
-    (grad_i W_ik, U_ik . grad_i W_ik, q_ik, P_i/rho_i^2 + P_k/rho_k^2 + q_ik, mu_ik).  Seen
-    from k every value is the same bits, the gradient reversed; the one pair body of the CPU
-    loop (``rates``) and of the GPU backend (``detsph.gpu.kernels``)."""
+def pair(dx, dy, r2, dvx, dvy, hi, hj, hii, hij, si, sj, rhoi, rhoj, ci, cj, pri, prj, alpha,
+         beta, eta2):
+    """One interacting pair seen from i (dx = x_i - x_k, dv = U_i - U_k, r2 = |dx|^2 > 0;
+    s = ``kernel_scale`` of 1/h): (grad_i W_ik, U_ik . grad_i W_ik, q_ik, P_i/rho_i^2 +
+    P_k/rho_k^2 + q_ik, mu_ik).  Seen from k every value is the same bits, the gradient
+    reversed; the one pair body of the CPU loop (``rates``) and of the GPU backend
+    (``detsph.gpu.kernels``)."""
     rinv = 1.0 / math.sqrt(r2)
-    dw = dw_sym_inv(r2 * rinv, hii, hij) * rinv
+    dw = dw_sym_scaled(r2 * rinv, hii, hij, si, sj) * rinv
     gx = dw * dx
     gy = dw * dy
     vg = dvx * gx + dvy * gy
@@ -95,21 +101,20 @@ def pair(dx, dy, r2, dvx, dvy, hi, hj, hii, hij, rhoi, rhoj, ci, cj, pri, prj, a
 
 
 @njit(inline="always")
-def pair_with(rec, j, xi, yi, vxi, vyi, hi, hii, rhoi, ci, pri, alpha, beta, eta2):
-    """Particle i (its record values) and record row j: (interacting, m_j, rho_j, P_j/rho_j^2
-    and the terms of ``pair``).  Not interacting beyond the support 2 max(h_i, h_j) or at zero
-    distance; the pair loops of both backends call this."""
+def pair_with(rec, j, xi, yi, vxi, vyi, hi, hii, si, rci, rhoi, ci, pri, alpha, beta, eta2):
+    """Particle i (its record values; si, rci its ``SK`` and ``RC2`` columns) and record row
+    j: (interacting, m_j, rho_j, P_j/rho_j^2 and the terms of ``pair``).  Not interacting
+    beyond the support 2 max(h_i, h_j) or at zero distance; the pair loops of both backends
+    call this."""
     dx = xi - rec[j, X]
     dy = yi - rec[j, Y]
     r2 = dx * dx + dy * dy
-    hj = rec[j, H]
-    rc = SUPPORT * max(hi, hj)
-    if r2 >= rc * rc or r2 == 0.0:
+    if r2 >= max(rci, rec[j, RC2]) or r2 == 0.0:
         return False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     rhoj, prj, mj = rec[j, RHO], rec[j, PRHO2], rec[j, M]
-    gx, gy, vg, qv, pq, mu = pair(dx, dy, r2, vxi - rec[j, VX], vyi - rec[j, VY], hi, hj, hii,
-                                  rec[j, HINV], rhoi, rhoj, ci, rec[j, C], pri, prj, alpha,
-                                  beta, eta2)
+    gx, gy, vg, qv, pq, mu = pair(dx, dy, r2, vxi - rec[j, VX], vyi - rec[j, VY], hi,
+                                  rec[j, H], hii, rec[j, HINV], si, rec[j, SK], rhoi, rhoj, ci,
+                                  rec[j, C], pri, prj, alpha, beta, eta2)
     return True, mj, rhoj, prj, gx, gy, vg, qv, pq, mu
 
 
@@ -152,15 +157,18 @@ def _pairs_of(i, n, rec, offsets, nbr, alpha, beta, eta2, volume_form, pdv_energ
     xi, yi, vxi, vyi = rec[i, X], rec[i, Y], rec[i, VX], rec[i, VY]
     rhoi, pri, ci, hi, mi, hii = rec[i, RHO], rec[i, PRHO2], rec[i, C], rec[i, H], rec[i, M], \
         rec[i, HINV]
+    si, rci = rec[i, SK], rec[i, RC2]
     sr = 0.0
     ax = 0.0
     ay = 0.0
     se = 0.0
     mui = acc[i, 4]
+    un = np.uint64(n)
     for q in range(offsets[i], offsets[i + 1]):
-        j = nbr[q]
+        j = np.uint64(nbr[np.uint64(q)])  # unsigned: no negative-index wrap a lookup
         ok, mj, rhoj, prj, gx, gy, vg, qv, pq, mu = pair_with(rec, j, xi, yi, vxi, vyi, hi, hii,
-                                                              rhoi, ci, pri, alpha, beta, eta2)
+                                                              si, rci, rhoi, ci, pri, alpha,
+                                                              beta, eta2)
         if not ok:
             continue
         if corrected:
@@ -172,7 +180,7 @@ def _pairs_of(i, n, rec, offsets, nbr, alpha, beta, eta2, volume_form, pdv_energ
         ay -= mj * pq * gy
         se += de
         mui = max(mui, -mu)
-        if j < n:
+        if j < un:
             dr, de = pair_rates(mi, rhoi, prj, qv, pq, vg, volume_form, pdv_energy)
             acc[j, 0] += dr
             acc[j, 1] += mi * pq * gx
@@ -195,6 +203,7 @@ def _pairs_of_rz(i, n, rec, offsets, nbr, alpha, beta, eta2, volume_form, pdv_en
     xi, yi, vxi, vyi = rec[i, X], rec[i, Y], rec[i, VX], rec[i, VY]
     rhoi, pri, ci, hi, mi, hii = rec[i, RHO], rec[i, PRHO2], rec[i, C], rec[i, H], rec[i, M], \
         rec[i, HINV]
+    si, rci = rec[i, SK], rec[i, RC2]
     ri = ring_radius(yi, hi)
     sr = 0.0
     ax = 0.0
@@ -202,10 +211,12 @@ def _pairs_of_rz(i, n, rec, offsets, nbr, alpha, beta, eta2, volume_form, pdv_en
     se = 0.0
     st = 0.0
     mui = acc[i, 4]
+    un = np.uint64(n)
     for q in range(offsets[i], offsets[i + 1]):
-        j = nbr[q]
+        j = np.uint64(nbr[np.uint64(q)])  # unsigned: no negative-index wrap a lookup
         ok, mj, rhoj, prj, gx, gy, vg, qv, pq, mu = pair_with(rec, j, xi, yi, vxi, vyi, hi, hii,
-                                                              rhoi, ci, pri, alpha, beta, eta2)
+                                                              si, rci, rhoi, ci, pri, alpha,
+                                                              beta, eta2)
         if not ok:
             continue
         rj = ring_radius(rec[j, Y], rec[j, H])
@@ -217,7 +228,7 @@ def _pairs_of_rz(i, n, rec, offsets, nbr, alpha, beta, eta2, volume_form, pdv_en
         se += mj * (ei / ri + 0.5 * qv) * vg
         st += mj * (rj - ri) * gy
         mui = max(mui, -mu)
-        if j < n:
+        if j < un:
             fj = xp / rj + qv
             acc[j, 0] += mi * dj * vg / rj
             acc[j, 1] += mi * fj * gx

@@ -57,6 +57,7 @@ from .balance import EnergyBalance
 from .devices import make_stepper
 from .progress import Progress
 from .tables import MaterialTables
+from .timing import NO_CLOCK, StageClock
 
 #: smallest time step, as a fraction of the end time, before the run is declared collapsed
 DT_FLOOR = 1e-10
@@ -296,6 +297,12 @@ class Simulation:
             write_manifest(out, man)
             self._snapshot(writer)
         outs = [t for t in prob.output.times if t > self.t + 1e-12]
+        # the profile of the run's own steps goes into its manifest (``profile_s``); on the
+        # CPU a clock costs two timer reads a part (a GPU profile would wait for the device)
+        clock = self.stepper.state.clock
+        if clock is NO_CLOCK and self.stepper.device == "cpu":
+            clock = self.stepper.state.clock = StageClock()
+        spent0 = dict(clock.totals)
         start = wallclock.perf_counter()
         last_ckpt = start
         steps0 = self.step_count
@@ -313,12 +320,14 @@ class Simulation:
                         report.update(self.step_count, self.t, dt, self.limiter,
                                       self.energy_error)
                         now = wallclock.perf_counter()
+                        t0 = clock.now()
                         if self.t >= t_out and writer is not None:
                             self._snapshot(writer)
                         if out is not None and (now - last_ckpt >= checkpoint_every
                                                 or self._stop is not None):
                             self._checkpoint_with_wall(out, now - start)
                             last_ckpt = now
+                        clock.lap("output", t0)
                         if self._stop is not None:
                             raise RunInterrupted(self._stop, self.t, self.step_count)
                     if stop_when is not None and stop_when(self):
@@ -350,6 +359,10 @@ class Simulation:
                 "chemical_energy_released": self.released, **self.stepper.stats(),
                 "snapshots": self.n_snapshots, **peak_memory(self.particles.n),
             })
+            if clock.totals:
+                spent = {k: v - spent0.get(k, 0.0) for k, v in clock.totals.items()}
+                spent["other"] = wall - sum(spent.values())
+                man["profile_s"] = {k: round(v, 3) for k, v in spent.items()}
             if out is not None:
                 write_manifest(out, man)
             report.close(self.step_count, self.t, man["energy_error"], status)

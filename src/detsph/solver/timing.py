@@ -1,4 +1,6 @@
-"""Wall time of each part of the step, for the profile of ``benchmarks/throughput.py``.
+"""Wall time of each part of the step: the profile of ``benchmarks/throughput.py`` and of
+every CPU run's manifest (``profile_s``, seconds by part; "other" is the rest of the wall
+time: the stepper's glue, progress, a study's monitor).
 
 The stepper and its stages mark the end of each part with ``lap``::
 
@@ -25,6 +27,7 @@ PARTS = {
     "programmed": "programmed-burn lighting",
     "kinetics": "reactive kinetics with its sub-steps and their mixture solves",
     "checks": "the soundness checks after each step",
+    "output": "snapshots and checkpoints (a run's own profile, ``Simulation.run``)",
 }
 
 
