@@ -61,14 +61,7 @@ def w_sym(r: float, hi: float, hj: float) -> float:
 @njit(inline="always")
 def dw_cubic_inv(r: float, hinv: float) -> float:
     """dW/dr of the 2D cubic B-spline from 1/h."""
-    q = r * hinv
-    s = kernel_scale(hinv)
-    if q < 1.0:
-        return s * (-3.0 * q + 2.25 * q * q)
-    if q < 2.0:
-        t = 2.0 - q
-        return -s * 0.75 * t * t
-    return 0.0
+    return dw_cubic_scaled(r, hinv, kernel_scale(hinv))
 
 
 @njit(inline="always")
@@ -87,7 +80,8 @@ def kernel_scale(hinv: float) -> float:
 
 
 @njit(inline="always")
-def _dw_scaled(r: float, hinv: float, s: float) -> float:
+def dw_cubic_scaled(r: float, hinv: float, s: float) -> float:
+    """dW/dr of the 2D cubic B-spline from 1/h and s = ``kernel_scale(1/h)``."""
     q = r * hinv
     if q < 1.0:
         return s * (-3.0 * q + 2.25 * q * q)
@@ -102,5 +96,5 @@ def dw_sym_scaled(r: float, hinv_i: float, hinv_j: float, s_i: float, s_j: float
     """``dw_sym_inv`` given also s = ``kernel_scale`` of both particles: the same bits with
     three multiplications fewer a pair."""
     if hinv_i == hinv_j:
-        return _dw_scaled(r, hinv_i, s_i)
-    return 0.5 * (_dw_scaled(r, hinv_i, s_i) + _dw_scaled(r, hinv_j, s_j))
+        return dw_cubic_scaled(r, hinv_i, s_i)
+    return 0.5 * (dw_cubic_scaled(r, hinv_i, s_i) + dw_cubic_scaled(r, hinv_j, s_j))

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from scipy import integrate
 
-from detsph.kernels import dw_cubic, dw_sym, w_cubic, w_sym
+from detsph.kernels import dw_cubic, dw_sym, dw_sym_scaled, kernel_scale, w_cubic, w_sym
 
 
 def test_continuous_integral_is_one():
@@ -38,6 +38,20 @@ def test_lattice_partition_of_unity(hf):
     pts = _lattice(dx)
     s = sum(w_cubic(math.hypot(*p), h) for p in pts) * dx * dx
     assert abs(s - 1.0) < 1e-3
+
+
+def test_scaled_derivative_is_the_same_bits():
+    """The pair loop's kernel (1/h and sigma/h^3 kept per particle) is the kernel of
+    ``dw_sym``, to the bit, for equal and unequal h and beyond either support."""
+    rng = np.random.default_rng(3)
+    for _ in range(2000):
+        hi, hj = 0.5 + rng.random(2)
+        if rng.random() < 0.3:
+            hj = hi
+        r = 4.5 * rng.random() * max(hi, hj)
+        got = dw_sym_scaled(r, 1 / hi, 1 / hj, kernel_scale(1 / hi), kernel_scale(1 / hj))
+        assert got == dw_sym(r, hi, hj)
+    assert kernel_scale(2.0) == pytest.approx(8.0 / (0.7 * math.pi), rel=1e-15)
 
 
 def test_gradient_antisymmetric():
