@@ -170,9 +170,9 @@ def cmd_info(a) -> int:
               f"throughput: {m['particle_updates_per_s']:.3g} particle-updates/s  "
               f"energy error: {m['energy_error']:+.2e}")
         print(f"  time-step limiters: {m.get('limiter_counts')}")
-        prof = m.get("profile_s")
-        if prof and m.get("wall_s"):
-            wall = sum(prof.values())
+        prof = m.get("profile_s") or {}
+        wall = sum(prof.values())
+        if wall > 0:
             print("  where the wall time went: " + ", ".join(
                 f"{k} {100 * v / wall:.0f} %" for k, v in
                 sorted(prof.items(), key=lambda kv: -kv[1]) if v >= 0.005 * wall))

@@ -200,6 +200,10 @@ class SyncClock:
         cuda.synchronize()
         return self.inner.lap(part, t0)
 
+    @property
+    def totals(self) -> dict[str, float]:
+        return self.inner.totals
+
 
 class GpuState(State):
     """``solver.stepper.State`` with the arrays on the device (``d``); ``update`` runs the

@@ -35,7 +35,7 @@ import math
 import numpy as np
 
 from ..jit import njit, prange
-from ..kernels import SUPPORT, dw_sym_inv, dw_sym_scaled, kernel_scale, w_sym
+from ..kernels import SUPPORT, dw_sym_scaled, kernel_scale, w_sym
 from .rz import ring_radius, rz_pair
 from .viscosity import monaghan
 
@@ -101,15 +101,23 @@ def pair(dx, dy, r2, dvx, dvy, hi, hj, hii, hij, si, sj, rhoi, rhoj, ci, cj, pri
 
 
 @njit(inline="always")
+def _separation(rec, j, xi, yi, rci):
+    """(within the support 2 max(h_i, h_j) and apart, dx, dy, r2) of particle i (at xi, yi,
+    ``RC2`` column rci) and record row j: the one support test of the pair loops."""
+    dx = xi - rec[j, X]
+    dy = yi - rec[j, Y]
+    r2 = dx * dx + dy * dy
+    return r2 < max(rci, rec[j, RC2]) and r2 != 0.0, dx, dy, r2
+
+
+@njit(inline="always")
 def pair_with(rec, j, xi, yi, vxi, vyi, hi, hii, si, rci, rhoi, ci, pri, alpha, beta, eta2):
     """Particle i (its record values; si, rci its ``SK`` and ``RC2`` columns) and record row
     j: (interacting, m_j, rho_j, P_j/rho_j^2 and the terms of ``pair``).  Not interacting
     beyond the support 2 max(h_i, h_j) or at zero distance; the pair loops of both backends
     call this."""
-    dx = xi - rec[j, X]
-    dy = yi - rec[j, Y]
-    r2 = dx * dx + dy * dy
-    if r2 >= max(rci, rec[j, RC2]) or r2 == 0.0:
+    near, dx, dy, r2 = _separation(rec, j, xi, yi, rci)
+    if not near:
         return False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     rhoj, prj, mj = rec[j, RHO], rec[j, PRHO2], rec[j, M]
     gx, gy, vg, qv, pq, mu = pair(dx, dy, r2, vxi - rec[j, VX], vyi - rec[j, VY], hi,
@@ -316,21 +324,19 @@ def gradient_moments(n, rec, offsets, nbr, strips, mom):
         for k in prange((ns - parity + 1) // 2):
             s = 2 * k + parity
             for i in range(strips[s], strips[s + 1]):
-                xi, yi, hi, hii = rec[i, X], rec[i, Y], rec[i, H], rec[i, HINV]
+                xi, yi, hii, si, rci = rec[i, X], rec[i, Y], rec[i, HINV], rec[i, SK], \
+                    rec[i, RC2]
                 vi = rec[i, M] / rec[i, RHO]
                 sxx = 0.0
                 sxy = 0.0
                 syy = 0.0
                 for q in range(offsets[i], offsets[i + 1]):
                     j = nbr[q]
-                    dx = xi - rec[j, X]
-                    dy = yi - rec[j, Y]
-                    r2 = dx * dx + dy * dy
-                    rc = SUPPORT * max(hi, rec[j, H])
-                    if r2 >= rc * rc or r2 == 0.0:
+                    near, dx, dy, r2 = _separation(rec, j, xi, yi, rci)
+                    if not near:
                         continue
                     rinv = 1.0 / math.sqrt(r2)
-                    dw = -dw_sym_inv(r2 * rinv, hii, rec[j, HINV]) * rinv
+                    dw = -dw_sym_scaled(r2 * rinv, hii, rec[j, HINV], si, rec[j, SK]) * rinv
                     cxx, cxy, cyy = dw * dx * dx, dw * dx * dy, dw * dy * dy
                     vj = rec[j, M] / rec[j, RHO]
                     sxx += vj * cxx
