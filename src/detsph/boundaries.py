@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .jit import njit
 from .problem import Boundaries, Domain
 
 #: the side types made of mirror ghosts (no particle may cross them)
@@ -44,40 +45,91 @@ class GhostMap:
                 x[:, axis] = lo + np.mod(x[:, axis] - lo, hi - lo)
 
     def generate(self, x: np.ndarray, reach: float):
-        """Ghost map for real positions x: (src, sign (G,2), offset (G,2))."""
-        n = x.shape[0]
-        src = np.arange(n)
-        sign = np.ones((n, 2))
-        off = np.zeros((n, 2))
-        ghosts = [(np.empty(0, np.int64), np.empty((0, 2)), np.empty((0, 2)))]
+        """Ghost map for real positions x: (src, sign (G,2), offset (G,2)).
+
+        Each selection takes the candidates in order: the real particles (an identity map,
+        never materialised: their images are chosen by ``_near_wall`` / ``_inside``, one pass
+        over x each), then the ghosts made so far, in the order they were made."""
+        ghosts = []
         for axis, (lo, hi), sides in ((0, self.domain.x, ("left", "right")),
                                       (1, self.domain.y, ("bottom", "top"))):
             # images of real particles and of the ghosts made so far (corners)
-            s_all = np.concatenate([src] + [g[0] for g in ghosts])
-            g_all = np.concatenate([sign] + [g[1] for g in ghosts])
-            o_all = np.concatenate([off] + [g[2] for g in ghosts])
-            pos = g_all[:, axis] * x[s_all, axis] + o_all[:, axis]
+            s_g, g_g, o_g = _joined(ghosts)
+            pos = g_g[:, axis] * x[s_g, axis] + o_g[:, axis]
             length = hi - lo
             new = []
             for side, wall in ((sides[0], lo), (sides[1], hi)):
                 kind = self.boundary.side(side)
                 if kind in MIRROR_SIDES:
+                    real = _near_wall(x, axis, wall, reach)
                     sel = np.nonzero(np.abs(pos - wall) < reach)[0]
-                    g, o = g_all[sel].copy(), o_all[sel].copy()
+                    src, g, o = _images(real, s_g, g_g, o_g, sel)
                     g[:, axis] *= -1.0
                     o[:, axis] = 2.0 * wall - o[:, axis]
-                    new.append((s_all[sel], g, o))
+                    new.append((src, g, o))
                 elif kind == "periodic" and side == sides[0]:
                     # images shifted by -kL and +kL, as many as the reach needs
                     for k in range(1, int(reach // length) + 2):
                         for shift in (-k * length, k * length):
+                            real = _inside(x, axis, shift, lo - reach, hi + reach)
                             shifted = pos + shift
                             sel = np.nonzero((shifted > lo - reach) & (shifted < hi + reach))[0]
-                            g, o = g_all[sel].copy(), o_all[sel].copy()
+                            src, g, o = _images(real, s_g, g_g, o_g, sel)
                             o[:, axis] += shift
-                            new.append((s_all[sel], g, o))
+                            new.append((src, g, o))
             ghosts.extend(new)
-        src_g = np.concatenate([g[0] for g in ghosts]).astype(np.int64)
-        sign_g = np.concatenate([g[1] for g in ghosts])
-        off_g = np.concatenate([g[2] for g in ghosts])
-        return src_g, sign_g, off_g
+        return _joined(ghosts)
+
+
+def _joined(ghosts: list) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The (src, sign, off) parts made so far, one after the other."""
+    if not ghosts:
+        return np.empty(0, np.int64), np.empty((0, 2)), np.empty((0, 2))
+    return (np.concatenate([g[0] for g in ghosts]).astype(np.int64),
+            np.concatenate([g[1] for g in ghosts]), np.concatenate([g[2] for g in ghosts]))
+
+
+def _images(real, s_g, g_g, o_g, sel):
+    """(src, sign, off) of the chosen real particles (identity map: sign 1, offset 0), then
+    of the chosen ghosts, before the side's reflection or shift is applied."""
+    m = real.shape[0]
+    src = np.concatenate([real, s_g[sel]])
+    g = np.concatenate([np.ones((m, 2)), g_g[sel]])
+    o = np.concatenate([np.zeros((m, 2)), o_g[sel]])
+    return src, g, o
+
+
+@njit
+def _near_wall(x, axis, wall, reach):
+    """Indices i, ascending, of the particles with |x_i[axis] - wall| < reach."""
+    n = x.shape[0]
+    k = 0
+    for i in range(n):
+        if abs(x[i, axis] - wall) < reach:
+            k += 1
+    out = np.empty(k, np.int64)
+    k = 0
+    for i in range(n):
+        if abs(x[i, axis] - wall) < reach:
+            out[k] = i
+            k += 1
+    return out
+
+
+@njit
+def _inside(x, axis, shift, lo, hi):
+    """Indices i, ascending, of the particles with lo < x_i[axis] + shift < hi."""
+    n = x.shape[0]
+    k = 0
+    for i in range(n):
+        v = x[i, axis] + shift
+        if v > lo and v < hi:
+            k += 1
+    out = np.empty(k, np.int64)
+    k = 0
+    for i in range(n):
+        v = x[i, axis] + shift
+        if v > lo and v < hi:
+            out[k] = i
+            k += 1
+    return out

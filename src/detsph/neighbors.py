@@ -143,6 +143,15 @@ def cell_order(x: np.ndarray, g: Grid) -> np.ndarray:
     return order
 
 
+def sort_by_cell(x: np.ndarray, g: Grid):
+    """(``cell_order``, the bins of the particles once put in that order): the bins are
+    (arange(n), the cell starts), what ``bin_particles`` gives on the sorted positions (the
+    stable sort of cell ids already in order is the identity), so ``build_half`` need not
+    bin the reals again."""
+    order, start = bin_particles(x, g.lo_x, g.lo_y, g.cell, g.ncx, g.ncy)
+    return order, (np.arange(x.shape[0]), start)
+
+
 @njit(inline="always")
 def _near(xi, yi, hi, x, h, j, skin):
     """Whether particle j lies within 2 max(h_i, h_j) + skin of (xi, yi)."""
@@ -199,7 +208,7 @@ BLOCK = 1 << 15
 
 def build_half(x: np.ndarray, h: np.ndarray, n: int, skin: float, g: Grid,
                ordered: bool = False, cap: int = 32, size_hint: int = 0,
-               block: int = BLOCK):
+               block: int = BLOCK, bins=None):
     """The half list (j > i) of the first n particles among all of ``x`` (real then ghosts),
     in one pass, ``block`` particles at a time, into scratch rows of ``cap`` (a block is
     scanned again, wider, if a row overflows), each block compacted into the list as it is
@@ -207,13 +216,15 @@ def build_half(x: np.ndarray, h: np.ndarray, n: int, skin: float, g: Grid,
     default 16 a particle) and grows by half when short, so the peak memory is the list and
     one block's rows, not rows of ``cap`` for every particle.  ``ordered``: the first n
     particles are sorted by cell id of ``g`` (``cell_order``), which lets the scan skip the
-    cells behind each particle.  Rows do not depend on the blocking.
+    cells behind each particle.  Rows do not depend on the blocking.  ``bins``: the reals'
+    (order, start) on ``g`` when the caller has them (``sort_by_cell``).
 
     Returns (offsets, nbr, width): CSR as ``build``, and the widest row (the next call's cap).
     """
     if x.shape[0] >= 2**31:
         raise ValueError("more than 2^31 particles: the neighbour indices are 32-bit")
-    rorder, rstart = bin_particles(x[:n], g.lo_x, g.lo_y, g.cell, g.ncx, g.ncy)
+    rorder, rstart = bins if bins is not None else \
+        bin_particles(x[:n], g.lo_x, g.lo_y, g.cell, g.ncx, g.ncy)
     gorder, gstart = bin_particles(x[n:], g.lo_x, g.lo_y, g.cell, g.ncx, g.ncy)
     count = np.empty(n, np.int64)
     offsets = np.zeros(n + 1, np.int64)

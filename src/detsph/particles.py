@@ -16,6 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .jit import njit, prange
+
 
 @dataclass(frozen=True)
 class Field:
@@ -74,6 +76,16 @@ REQUIRED_FIELDS = tuple(f.name for f in FIELDS if f.required)
 CHECKPOINT_FIELDS = tuple(f.name for f in FIELDS if f.checkpoint)
 
 
+@njit(parallel=True)
+def take_rows(a, order, out):
+    """out[i] = a[order[i]] for 2D arrays (a row each particle), in parallel: NumPy's
+    fancy indexing does the reordering of a rebuild on one core."""
+    for i in prange(order.shape[0]):
+        k = order[i]
+        for c in range(a.shape[1]):
+            out[i, c] = a[k, c]
+
+
 class Particles:
     """All per-particle state, one attribute per entry of ``FIELDS``.  ``h0`` is the smallest
     h (h_factor dx) and ``rho_ref`` the initial density, used by the variable-h rule; ``id``
@@ -105,9 +117,20 @@ class Particles:
         return {k: getattr(self, k) for k in (names or FIELD)}
 
     def permute(self, order: np.ndarray) -> None:
-        """Reorder every array in place (e.g. by cell, for memory locality)."""
+        """Reorder every array in place (e.g. by cell, for memory locality): ``order`` an
+        index array (gathered in parallel, ``take_rows``) or a boolean mask (the particles
+        kept)."""
+        order = np.asarray(order)
+        if order.dtype != np.bool_ and order.size and not 0 <= order.min() <= order.max() < self.n:
+            raise IndexError(f"permute: an index outside 0..{self.n - 1}")
         for f in FIELDS:
-            setattr(self, f.name, np.ascontiguousarray(getattr(self, f.name)[order]))
+            a = getattr(self, f.name)
+            if order.dtype == np.bool_:
+                setattr(self, f.name, np.ascontiguousarray(a[order]))
+            else:
+                out = np.empty((order.shape[0],) + a.shape[1:], a.dtype)
+                take_rows(a.reshape(a.shape[0], -1), order, out.reshape(out.shape[0], -1))
+                setattr(self, f.name, out)
 
     def copy(self) -> Particles:
         return Particles(**{f.name: getattr(self, f.name).copy() for f in FIELDS})

@@ -130,13 +130,46 @@ def test_half_list_single_pass_matches_two_pass(variable):
         for i in range(n):
             assert set(nb[o[i]:o[i + 1]].tolist()) == set(ref_n[ref_o[i]:ref_o[i + 1]].tolist())
     # sorted by cell of the same grid: the cells behind are skipped, the list is the same
-    order = neighbors.cell_order(x, g)
+    order, bins = neighbors.sort_by_cell(x, g)
+    assert np.array_equal(order, neighbors.cell_order(x, g))
     x, h = x[order], h[order]
+    # the bins sort_by_cell hands on are those of the sorted positions
+    again = neighbors.bin_particles(x, g.lo_x, g.lo_y, g.cell, g.ncx, g.ncy)
+    assert all(np.array_equal(u, v) for u, v in zip(bins, again, strict=True))
     xa, ha = with_ghosts(x)
     assert neighbors.grid(xa, ha, skin) == g
     o1, n1, _ = neighbors.build_half(xa, ha, n, skin, g, ordered=True)
     o2, n2, _ = neighbors.build_half(xa, ha, n, skin, g, ordered=False)
+    o3, n3, _ = neighbors.build_half(xa, ha, n, skin, g, ordered=True, bins=bins)
     assert np.array_equal(o1, o2) and np.array_equal(n1, n2)
+    assert np.array_equal(o1, o3) and np.array_equal(n1, n3)
     ref_o, ref_n = neighbors.build(xa, ha, n, skin, half=True)
     for i in range(n):
         assert set(n1[o1[i]:o1[i + 1]].tolist()) == set(ref_n[ref_o[i]:ref_o[i + 1]].tolist())
+
+
+def test_permute_reorders_every_field():
+    """``Particles.permute`` (the reordering of a rebuild, gathered in parallel) gives each
+    field exactly NumPy's ``a[order]``; a mask keeps the particles it marks; an index outside
+    the set is refused."""
+    from detsph.particles import FIELDS, Particles
+
+    rng = np.random.default_rng(5)
+    n = 1000
+    p = Particles.empty(n)
+    for f in FIELDS:
+        a = getattr(p, f.name)
+        a[...] = rng.integers(-50, 50, a.shape) if a.dtype.kind == "i" else rng.random(a.shape)
+    ref = {f.name: getattr(p, f.name).copy() for f in FIELDS}
+    order = rng.permutation(n)
+    p.permute(order)
+    for f in FIELDS:
+        got = getattr(p, f.name)
+        assert got.dtype == ref[f.name].dtype and got.flags.c_contiguous
+        assert np.array_equal(got, ref[f.name][order])
+    keep = rng.random(n) < 0.3
+    p.permute(keep)
+    for f in FIELDS:
+        assert np.array_equal(getattr(p, f.name), ref[f.name][order][keep])
+    with pytest.raises(IndexError):
+        p.permute(np.array([0, p.n]))

@@ -153,6 +153,16 @@ def count_bad(n, x, rho, e, e_floor):
     return bad
 
 
+@njit(parallel=True)
+def count_outside(n, x, lo0, lo1, hi0, hi1):
+    """Number of particles beyond the limits (lo0, lo1) / (hi0, hi1) (+-inf: none)."""
+    out = 0
+    for i in prange(n):
+        if x[i, 0] < lo0 or x[i, 0] > hi0 or x[i, 1] < lo1 or x[i, 1] > hi1:
+            out += 1
+    return out
+
+
 # ----------------------------------------------------------------------------- shared state
 class State:
     """What the stages share: the particles, the packed materials, the EOS closure and the
@@ -310,10 +320,12 @@ class ClassicHydro(HydroStage):
             self.ghosts.wrap(p.x)
         xa, ha = self._ghosts(reach)
         g = neighbors.grid(xa, ha, self.skin)
+        bins = None
         if reorder:
             # the same positions in a new order: the grid is unchanged; the ghosts are made
             # again from the new order, as a restart (which builds from the saved order) will
-            p.permute(neighbors.cell_order(p.x, g))
+            order, bins = neighbors.sort_by_cell(p.x, g)
+            p.permute(order)
             xa, ha = self._ghosts(reach)
         total = p.n + self.src.shape[0]
         self.rec = np.empty((total, len(classic.REC_FIELDS)))
@@ -321,7 +333,7 @@ class ClassicHydro(HydroStage):
         self._fill()
         self.offsets, self.nbr, width = neighbors.build_half(
             xa, ha, p.n, self.skin, g, ordered=reorder, cap=self.cap,
-            size_hint=int(1.02 * self.list_size) + 64 if self.list_size else 0)
+            size_hint=int(1.02 * self.list_size) + 64 if self.list_size else 0, bins=bins)
         self.list_size = int(self.nbr.shape[0])
         self.cap = max(self.cap, width)
         self.strips = neighbors.strips(self.offsets, self.nbr, p.n)
@@ -683,6 +695,8 @@ class Stepper:
     def escaped(self, lo, hi) -> np.ndarray:
         """Indices of the particles beyond the limits lo[axis] / hi[axis] (+-inf: none)."""
         x = self.state.p.x
+        if count_outside(x.shape[0], x, lo[0], lo[1], hi[0], hi[1]) == 0:
+            return np.empty(0, np.int64)
         out = np.zeros(x.shape[0], bool)
         for a in range(2):
             out |= (x[:, a] < lo[a]) | (x[:, a] > hi[a])
