@@ -219,6 +219,42 @@ def test_walled_in_explosive_never_lights_and_detonators_combine():
     assert np.allclose(t[edge], np.minimum(d_point, d_line)[edge], rtol=0, atol=1e-12)
 
 
+def test_window_gives_the_whole_grid_times(monkeypatch):
+    """The march runs on the explosive's window of the grid (``explosive_window``): every
+    node outside it is masked, so the times are those of the march over the whole domain,
+    to the bit.  A small booster with an inert post (a shadow) and a slower explosive beside
+    it, in a large inert domain; a point detonator on the booster's edge and a line detonator
+    across the slower explosive."""
+    from detsph.burn import huygens
+
+    def rect(name, mat, x, y):
+        return {"name": name, "material": mat, "x": [f"{x[0]} mm", f"{x[1]} mm"],
+                "y": [f"{y[0]} mm", f"{y[1]} mm"]}
+
+    regions = [rect("b_left", "he", (3, 5), (2, 7)), rect("b_right", "he", (6, 9), (2, 7)),
+               rect("b_below", "he", (5, 6), (2, 3)), rect("b_above", "he", (5, 6), (5, 7)),
+               rect("post", "inert", (5, 6), (3, 5)), rect("slow", "slow", (9, 11), (2, 7)),
+               rect("west", "inert", (0, 3), (0, 10)), rect("east", "inert", (11, 20), (0, 10)),
+               rect("south", "inert", (3, 11), (0, 2)), rect("north", "inert", (3, 11), (7, 10))]
+    dets = [{"type": "point", "point": ["3 mm", "4 mm"], "time": "0 us"},
+            {"type": "line", "point": ["10 mm", "2 mm"], "end": ["10 mm", "7 mm"],
+             "time": "0.4 us"}]
+    prob = problem_from_dict(_deck(regions, dets, 0.2))
+    parts, speed, t = _times(prob)
+    (s0, s1), (w0, w1) = huygens.explosive_window(
+        parts.x[speed > 0], np.full(int((speed > 0).sum()), 0.2), (0.0, 0.0), 0.2 / 3,
+        (300, 150), (False, False))
+    assert w0 * w1 < 0.3 * 300 * 150  # the window is a small part of the grid
+    whole = huygens.explosive_window  # the whole grid instead: the same times, bit for bit
+    monkeypatch.setattr(huygens, "explosive_window",
+                        lambda xh, sp, o, g, shape, per: ((0, 0), tuple(shape)))
+    _, _, t_whole = _times(prob)
+    assert whole is not huygens.explosive_window
+    lit = np.isfinite(t)
+    assert lit.sum() > 0.9 * (speed > 0).sum()
+    assert np.array_equal(t.view(np.uint64), t_whole.view(np.uint64))
+
+
 def test_t_light_is_a_snapshot_field(tmp_path):
     from detsph import Simulation, read_run
 

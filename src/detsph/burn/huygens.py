@@ -13,6 +13,9 @@ Method (computed once, before the run; numpy and scikit-fmm):
    (refine odd, so the particles of the domain lattice sit on nodes).  Each particle paints the
    nodes inside its own lattice cell (side = its spacing) with its detonation speed D; inert
    particles (D = 0) and nodes no particle covers (void) are masked, so no path crosses them.
+   Only the window of the grid around the explosive is held (``explosive_window``): the
+   nodes outside it are all masked, so the times are those of the whole grid, bit for bit,
+   for a fraction of the memory when the explosive is a small part of the domain.
 2. Start: a detonator's exact times are set in a small neighbourhood where the straight line is
    the shortest path: the ball of radius r0 (a few g) around a point, around a segment, or the
    slab of width r0 in front of a plane (everything behind a plane lights at t_det, as in the
@@ -45,15 +48,19 @@ from .detonators import distance, signed_distance
 
 
 def paint(x: np.ndarray, speed: np.ndarray, spacing: np.ndarray, origin, g: float,
-          shape) -> np.ndarray:
+          shape, start=(0, 0)) -> np.ndarray:
     """Speed on the grid nodes origin + (i + 1/2) g: each particle paints the nodes inside
-    its cell [x - s/2, x + s/2)^2 (s its spacing); 0 where no explosive particle covers."""
+    its cell [x - s/2, x + s/2)^2 (s its spacing); 0 where no explosive particle covers.
+    The array holds the window of ``shape`` nodes from node ``start`` of that grid."""
     spd = np.zeros(shape)
     nx, ny = shape
+    first = np.asarray(start, np.int64)
     for s in np.unique(spacing):
         sel = np.nonzero(spacing == s)[0]
         lo = np.ceil((x[sel] - s / 2 - np.asarray(origin)) / g - 0.5 - 1e-9).astype(np.int64)
         hi = np.ceil((x[sel] + s / 2 - np.asarray(origin)) / g - 0.5 - 1e-9).astype(np.int64)
+        lo -= first
+        hi -= first
         m = int(np.max(hi - lo))
         for a in range(m):
             ii = lo[:, 0] + a
@@ -65,13 +72,14 @@ def paint(x: np.ndarray, speed: np.ndarray, spacing: np.ndarray, origin, g: floa
     return spd
 
 
-def sample(T: np.ndarray, x: np.ndarray, origin, g: float) -> np.ndarray:
-    """Bilinear interpolation of the node field T at the points x over its finite corners
-    (+inf where no corner is finite)."""
+def sample(T: np.ndarray, x: np.ndarray, origin, g: float, start=(0, 0)) -> np.ndarray:
+    """Bilinear interpolation of the node field T (the window from node ``start``, as
+    ``paint``) at the points x over its finite corners (+inf where no corner is finite)."""
     nx, ny = T.shape
     f = (x - np.asarray(origin)) / g - 0.5
     i0 = np.floor(f).astype(np.int64)
     w = f - i0
+    i0 -= np.asarray(start, np.int64)
     num = np.zeros(len(x))
     den = np.zeros(len(x))
     for di in (0, 1):
@@ -89,13 +97,40 @@ def sample(T: np.ndarray, x: np.ndarray, origin, g: float) -> np.ndarray:
     return out
 
 
+#: nodes of masked (non-explosive) margin kept around the explosive in ``explosive_window``
+WINDOW_MARGIN = 4
+
+
+def explosive_window(xh: np.ndarray, sp: np.ndarray, origin, g: float, shape, periodic):
+    """(start, shape) of the part of the grid the march needs: the nodes the explosive
+    particles xh (spacings sp) paint, with ``WINDOW_MARGIN`` masked nodes around them, the
+    whole axis where it is periodic.  Every node outside is masked (no path crosses it), so
+    the times in the window are those of the whole grid; the march's memory (several arrays
+    of the grid's size) is then that of the explosive's bounding box, not of the domain."""
+    start, size = [], []
+    for a in range(2):
+        if periodic[a] or xh.shape[0] == 0:
+            start.append(0)
+            size.append(shape[a])
+            continue
+        o = origin[a]
+        lo = int(np.floor(np.min((xh[:, a] - sp / 2 - o) / g - 0.5))) - WINDOW_MARGIN
+        hi = int(np.ceil(np.max((xh[:, a] + sp / 2 - o) / g - 0.5))) + WINDOW_MARGIN
+        lo, hi = max(lo, 0), min(hi, shape[a])
+        start.append(lo)
+        size.append(max(hi - lo, 1))
+    return tuple(start), tuple(size)
+
+
 def grid_times(spd: np.ndarray, origin, g: float, det: Detonator, periodic=(False, False),
-               band: float = 4.0) -> np.ndarray:
-    """Arrival times T (us, from t = 0 at the detonator) on the grid nodes; +inf where the
-    front does not reach (inert, void, walled-off explosive)."""
+               band: float = 4.0, start=(0, 0)) -> np.ndarray:
+    """Arrival times T (us, from t = 0 at the detonator) on the grid nodes (the window from
+    node ``start``, as ``paint``); +inf where the front does not reach (inert, void,
+    walled-off explosive)."""
     nx, ny = spd.shape
-    X, Y = np.meshgrid(origin[0] + (np.arange(nx) + 0.5) * g,
-                       origin[1] + (np.arange(ny) + 0.5) * g, indexing="ij")
+    X, Y = np.meshgrid(origin[0] + (np.arange(start[0], start[0] + nx) + 0.5) * g,
+                       origin[1] + (np.arange(start[1], start[1] + ny) + 0.5) * g,
+                       indexing="ij")
     he = spd > 0
     T = np.full(spd.shape, np.inf)
     if not he.any():
@@ -150,10 +185,11 @@ def lighting_times(x: np.ndarray, speed: np.ndarray, detonators: list[Detonator]
                 for p, m, lo, hi in zip(periodic, (nx, ny), (x0, y0), (x1, y1), strict=True))
     sp = np.broadcast_to(np.asarray(spacing, float), (n,))
     sp = np.round(sp / dx, 9) * dx  # equal spacings compare equal
-    spd = paint(x, np.where(he, speed, 0.0), sp, origin, g, (nx, ny))
+    start, shape = explosive_window(x[he], sp[he], origin, g, (nx, ny), per)
+    spd = paint(x, np.where(he, speed, 0.0), sp, origin, g, shape, start)
     xh, dh = x[he], speed[he]
     for det in detonators:
-        tf = sample(grid_times(spd, origin, g, det, per), xh, origin, g)
+        tf = sample(grid_times(spd, origin, g, det, per, start=start), xh, origin, g, start)
         # line of sight: the straight line is then the exact shortest path; where the marched
         # time is within snap * g / D of it, take the straight-line time
         ts = distance(xh, det) / dh
