@@ -198,3 +198,39 @@ def njit(*args, parallel: bool = False, inline: str = "never"):
     if not CACHE:
         return numba.njit(**opts)
     return lambda f: _serialised(numba.njit(**opts)(f))
+
+
+
+#: particles in a block, and blocks in a round, of an interleaved parallel loop
+#: (``interleaved``)
+BLOCK = 128
+LANES = 16
+
+
+@njit(inline="always")
+def interleaved(n):
+    """(iterations, rounds) of a ``prange`` that deals blocks of ``BLOCK`` particles out in
+    ``LANES`` lanes: iteration kk of ``prange(iterations)`` does block ``dealt(kk, rounds)``,
+    particles ``block_range``.  Numba hands each thread one contiguous share of a
+    ``prange``; the work of the reaction zone (kinetics sub-steps, mixture solves) sits in a
+    few contiguous stretches of the cell-ordered particles, so one share would get nearly all
+    of it.  Lane l holds the blocks b with b % LANES = l, and a thread's share is whole lanes
+    (with a thread count dividing LANES), so every thread gets its part of each stretch.
+    Each particle is done once, alone, so the result does not depend on the dealing; the
+    thread count is not read (a compiled function that reads it cannot be cached)."""
+    rounds = (n + BLOCK * LANES - 1) // (BLOCK * LANES)
+    return rounds * LANES, rounds
+
+
+@njit(inline="always")
+def dealt(kk, rounds):
+    """The block of iteration kk of an ``interleaved`` loop: lane kk // rounds, round
+    kk % rounds (a bijection of range(rounds * LANES); blocks past the last particle are
+    empty)."""
+    return (kk % rounds) * LANES + kk // rounds
+
+
+@njit(inline="always")
+def block_range(b, n):
+    """(first, end) of the particles of block b of n."""
+    return min(b * BLOCK, n), min((b + 1) * BLOCK, n)

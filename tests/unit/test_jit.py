@@ -99,3 +99,34 @@ def test_cache_command_lists_and_clears_the_folders(tmp_path):
     # a new process makes its (empty) folder on import: that is all a second clear finds
     assert _detsph("cache", "--clear", env=env).stdout.split() == ["deleted",
                                                                     str(tmp_path / current)]
+
+
+def test_interleaved_loop_does_every_particle_once_and_deals_the_blocks():
+    """``jit.interleaved``: every particle is done exactly once, for any n, and with two
+    threads the blocks go to both threads in turn (runs of LANES / 2 blocks), so a stretch of
+    costly particles is shared."""
+    import numba
+    import numpy as np
+
+    @numba.njit(parallel=True)
+    def cover(n, out, who):
+        iters, rounds = jit.interleaved(n)
+        for kk in numba.prange(iters):
+            i0, i1 = jit.block_range(jit.dealt(kk, rounds), n)
+            for i in range(i0, i1):
+                out[i] += 1
+                who[i] = numba.get_thread_id()
+
+    old = numba.get_num_threads()
+    try:
+        numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
+        for n in (0, 1, jit.BLOCK - 1, jit.BLOCK, jit.BLOCK * jit.LANES + 1, 100003):
+            out, who = np.zeros(n, np.int64), np.zeros(n, np.int64)
+            cover(n, out, who)
+            assert np.all(out == 1), n
+        if numba.get_num_threads() == 2:
+            first = who[::jit.BLOCK][:2 * jit.LANES]
+            half = jit.LANES // 2
+            assert set(first[:half]) == {first[0]} and set(first[half:jit.LANES]) != {first[0]}
+    finally:
+        numba.set_num_threads(old)

@@ -17,7 +17,7 @@ import math
 import numpy as np
 
 from ..eos import mixture
-from ..jit import njit, prange
+from ..jit import block_range, dealt, interleaved, njit, prange
 from . import ignition_growth, mk
 
 NONE, PROGRAMMED, IGNITION_GROWTH, MK = 0, 1, 2, 3
@@ -130,13 +130,21 @@ def react(n, t, dt, mat, bkind, bpar, q, kind, par, pmin, rho, e, W, aux, p, c, 
     fails = 0
     subs = 0
     t1 = t + dt
-    for i in prange(n):
-        si = smooth[i] if smooth.shape[0] > 0 else 1.0
-        rel, f, s = react_one(i, t1, dt, mat, bkind, bpar, q, kind, par, pmin, rho, e, W, aux,
-                              p, c, p_front, t_shock, drho, mass, hlen, dw_max, rate_out, si)
-        dq[i] = rel
-        fails += f
-        subs += s
+    iters, rounds = interleaved(n)
+    for kk in prange(iters):  # blocks dealt round-robin: the reaction zone shared out
+        i0, i1 = block_range(dealt(kk, rounds), n)
+        bf = 0
+        bs = 0
+        for i in range(i0, i1):
+            si = smooth[i] if smooth.shape[0] > 0 else 1.0
+            rel, f, s = react_one(i, t1, dt, mat, bkind, bpar, q, kind, par, pmin, rho, e, W,
+                                  aux, p, c, p_front, t_shock, drho, mass, hlen, dw_max,
+                                  rate_out, si)
+            dq[i] = rel
+            bf += f
+            bs += s
+        fails += bf
+        subs += bs
     return _ordered_sum(dq), fails, subs
 
 

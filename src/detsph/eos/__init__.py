@@ -15,7 +15,7 @@ mixture warm start and counts failed mixture solves.
 
 from __future__ import annotations
 
-from ..jit import njit, prange
+from ..jit import block_range, dealt, interleaved, njit, prange
 from . import mixture
 from .dispatch import (
     JWL,
@@ -67,6 +67,11 @@ def update_state(n, mat, kind, par, pmin, rho, e, W, aux, p, c):
     ``aux[i]`` is the mixture warm start (reactant volume fraction, reactant energy), updated
     in place.  Returns the number of mixture solves that failed (and fell back)."""
     fails = 0
-    for i in prange(n):
-        fails += update_one(i, mat, kind, par, pmin, rho, e, W, aux, p, c)
+    iters, rounds = interleaved(n)
+    for kk in prange(iters):  # blocks dealt round-robin: the mixture solves shared out
+        i0, i1 = block_range(dealt(kk, rounds), n)
+        bf = 0
+        for i in range(i0, i1):
+            bf += update_one(i, mat, kind, par, pmin, rho, e, W, aux, p, c)
+        fails += bf
     return fails
