@@ -43,6 +43,12 @@ def _deck(regions, dets, dx, refine=3, materials=None, x=20.0, y=10.0):
             "burn": {"fmm_refine": refine}}
 
 
+def _rect(name, mat, x, y):
+    """A rectangular region x = (x0, x1), y = (y0, y1) mm."""
+    return {"name": name, "material": mat, "x": [f"{x[0]} mm", f"{x[1]} mm"],
+            "y": [f"{y[0]} mm", f"{y[1]} mm"]}
+
+
 def _times(prob):
     parts = build_particles(prob)
     speed = MaterialTables.pack(prob.materials).speed[parts.material]
@@ -192,15 +198,13 @@ def test_p1_huygens_equals_straight_line():
 
 
 def test_walled_in_explosive_never_lights_and_detonators_combine():
-    def rect(name, mat, x, y):
-        return {"name": name, "material": mat, "x": [f"{x[0]} mm", f"{x[1]} mm"],
-                "y": [f"{y[0]} mm", f"{y[1]} mm"]}
-
-    regions = [rect("pocket", "he", (9, 11), (4, 6)),
-               rect("wall_s", "inert", (8, 12), (3, 4)), rect("wall_n", "inert", (8, 12), (6, 7)),
-               rect("wall_w", "inert", (8, 9), (4, 6)), rect("wall_e", "inert", (11, 12), (4, 6)),
-               rect("left", "he", (0, 8), (0, 10)), rect("right", "he", (12, 20), (0, 10)),
-               rect("below", "he", (8, 12), (0, 3)), rect("above", "he", (8, 12), (7, 10))]
+    regions = [_rect("pocket", "he", (9, 11), (4, 6)),
+               _rect("wall_s", "inert", (8, 12), (3, 4)),
+               _rect("wall_n", "inert", (8, 12), (6, 7)),
+               _rect("wall_w", "inert", (8, 9), (4, 6)),
+               _rect("wall_e", "inert", (11, 12), (4, 6)),
+               _rect("left", "he", (0, 8), (0, 10)), _rect("right", "he", (12, 20), (0, 10)),
+               _rect("below", "he", (8, 12), (0, 3)), _rect("above", "he", (8, 12), (7, 10))]
     dets = [{"type": "point", "point": ["1 mm", "1 mm"], "time": "0 us"},
             {"type": "line", "point": ["19 mm", "1 mm"], "end": ["19 mm", "9 mm"],
              "time": "0.5 us"}]
@@ -227,15 +231,13 @@ def test_window_gives_the_whole_grid_times(monkeypatch):
     across the slower explosive."""
     from detsph.burn import huygens
 
-    def rect(name, mat, x, y):
-        return {"name": name, "material": mat, "x": [f"{x[0]} mm", f"{x[1]} mm"],
-                "y": [f"{y[0]} mm", f"{y[1]} mm"]}
-
-    regions = [rect("b_left", "he", (3, 5), (2, 7)), rect("b_right", "he", (6, 9), (2, 7)),
-               rect("b_below", "he", (5, 6), (2, 3)), rect("b_above", "he", (5, 6), (5, 7)),
-               rect("post", "inert", (5, 6), (3, 5)), rect("slow", "slow", (9, 11), (2, 7)),
-               rect("west", "inert", (0, 3), (0, 10)), rect("east", "inert", (11, 20), (0, 10)),
-               rect("south", "inert", (3, 11), (0, 2)), rect("north", "inert", (3, 11), (7, 10))]
+    regions = [_rect("b_left", "he", (3, 5), (2, 7)), _rect("b_right", "he", (6, 9), (2, 7)),
+               _rect("b_below", "he", (5, 6), (2, 3)), _rect("b_above", "he", (5, 6), (5, 7)),
+               _rect("post", "inert", (5, 6), (3, 5)), _rect("slow", "slow", (9, 11), (2, 7)),
+               _rect("west", "inert", (0, 3), (0, 10)),
+               _rect("east", "inert", (11, 20), (0, 10)),
+               _rect("south", "inert", (3, 11), (0, 2)),
+               _rect("north", "inert", (3, 11), (7, 10))]
     dets = [{"type": "point", "point": ["3 mm", "4 mm"], "time": "0 us"},
             {"type": "line", "point": ["10 mm", "2 mm"], "end": ["10 mm", "7 mm"],
              "time": "0.4 us"}]
