@@ -48,8 +48,8 @@ class GhostMap:
         """Ghost map for real positions x: (src, sign (G,2), offset (G,2)).
 
         Each selection takes the candidates in order: the real particles (an identity map,
-        never materialised: their images are chosen by ``_near_wall`` / ``_inside``, one pass
-        over x each), then the ghosts made so far, in the order they were made."""
+        never materialised: their images are chosen by ``_select``, one pass over x each),
+        then the ghosts made so far, in the order they were made."""
         ghosts = []
         for axis, (lo, hi), sides in ((0, self.domain.x, ("left", "right")),
                                       (1, self.domain.y, ("bottom", "top"))):
@@ -61,7 +61,7 @@ class GhostMap:
             for side, wall in ((sides[0], lo), (sides[1], hi)):
                 kind = self.boundary.side(side)
                 if kind in MIRROR_SIDES:
-                    real = _near_wall(x, axis, wall, reach)
+                    real = _select(x, axis, True, wall, reach, 0.0)
                     sel = np.nonzero(np.abs(pos - wall) < reach)[0]
                     src, g, o = _images(real, s_g, g_g, o_g, sel)
                     g[:, axis] *= -1.0
@@ -71,7 +71,8 @@ class GhostMap:
                     # images shifted by -kL and +kL, as many as the reach needs
                     for k in range(1, int(reach // length) + 2):
                         for shift in (-k * length, k * length):
-                            real = _inside(x, axis, shift, lo - reach, hi + reach)
+                            real = _select(x, axis, False, shift, lo - reach,
+                                           hi + reach)
                             shifted = pos + shift
                             sel = np.nonzero((shifted > lo - reach) & (shifted < hi + reach))[0]
                             src, g, o = _images(real, s_g, g_g, o_g, sel)
@@ -99,37 +100,28 @@ def _images(real, s_g, g_g, o_g, sel):
     return src, g, o
 
 
+@njit(inline="always")
+def _taken(v, mirror, a, b, c):
+    """Whether a real coordinate v gets an image: |v - a| < b by a mirror side (a the wall, b
+    the reach), else b < v + a < c (a the periodic shift, (b, c) the reach's window)."""
+    if mirror:
+        return abs(v - a) < b
+    w = v + a
+    return w > b and w < c
+
+
 @njit
-def _near_wall(x, axis, wall, reach):
-    """Indices i, ascending, of the particles with |x_i[axis] - wall| < reach."""
+def _select(x, axis, mirror, a, b, c):
+    """Indices i, ascending, of the real particles whose x_i[axis] is ``_taken``."""
     n = x.shape[0]
     k = 0
     for i in range(n):
-        if abs(x[i, axis] - wall) < reach:
+        if _taken(x[i, axis], mirror, a, b, c):
             k += 1
     out = np.empty(k, np.int64)
     k = 0
     for i in range(n):
-        if abs(x[i, axis] - wall) < reach:
-            out[k] = i
-            k += 1
-    return out
-
-
-@njit
-def _inside(x, axis, shift, lo, hi):
-    """Indices i, ascending, of the particles with lo < x_i[axis] + shift < hi."""
-    n = x.shape[0]
-    k = 0
-    for i in range(n):
-        v = x[i, axis] + shift
-        if v > lo and v < hi:
-            k += 1
-    out = np.empty(k, np.int64)
-    k = 0
-    for i in range(n):
-        v = x[i, axis] + shift
-        if v > lo and v < hi:
+        if _taken(x[i, axis], mirror, a, b, c):
             out[k] = i
             k += 1
     return out

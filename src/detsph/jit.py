@@ -200,7 +200,6 @@ def njit(*args, parallel: bool = False, inline: str = "never"):
     return lambda f: _serialised(numba.njit(**opts)(f))
 
 
-
 #: particles in a block, and blocks in a round, of an interleaved parallel loop
 #: (``interleaved``)
 BLOCK = 128

@@ -137,17 +137,12 @@ def grid_of_bounds(x0: float, y0: float, x1: float, y1: float, hm: float, skin: 
                 max(int((y1 - lo_y) / cell) + 1, 1))
 
 
-def cell_order(x: np.ndarray, g: Grid) -> np.ndarray:
-    """The permutation that sorts the particles of ``x`` by cell id of ``g`` (stable)."""
-    order, _ = bin_particles(x, g.lo_x, g.lo_y, g.cell, g.ncx, g.ncy)
-    return order
-
-
 def sort_by_cell(x: np.ndarray, g: Grid):
-    """(``cell_order``, the bins of the particles once put in that order): the bins are
-    (arange(n), the cell starts), what ``bin_particles`` gives on the sorted positions (the
-    stable sort of cell ids already in order is the identity), so ``build_half`` need not
-    bin the reals again."""
+    """(the permutation that sorts the particles of ``x`` by cell id of ``g``, stable; the
+    bins of the particles once put in that order): the bins are (arange(n), the cell
+    starts), what ``bin_particles`` gives on the sorted positions (the stable sort of cell
+    ids already in order is the identity), so ``build_half`` need not bin the reals
+    again."""
     order, start = bin_particles(x, g.lo_x, g.lo_y, g.cell, g.ncx, g.ncy)
     return order, (np.arange(x.shape[0]), start)
 
@@ -215,7 +210,7 @@ def build_half(x: np.ndarray, h: np.ndarray, n: int, skin: float, g: Grid,
     done.  The list's buffer starts at ``size_hint`` entries (the caller's last list size;
     default 16 a particle) and grows by half when short, so the peak memory is the list and
     one block's rows, not rows of ``cap`` for every particle.  ``ordered``: the first n
-    particles are sorted by cell id of ``g`` (``cell_order``), which lets the scan skip the
+    particles are sorted by cell id of ``g`` (``sort_by_cell``), which lets the scan skip the
     cells behind each particle.  Rows do not depend on the blocking.  ``bins``: the reals'
     (order, start) on ``g`` when the caller has them (``sort_by_cell``).
 

@@ -121,16 +121,17 @@ class Particles:
         index array (gathered in parallel, ``take_rows``) or a boolean mask (the particles
         kept)."""
         order = np.asarray(order)
-        if order.dtype != np.bool_ and order.size and not 0 <= order.min() <= order.max() < self.n:
+        if order.dtype == np.bool_:
+            for f in FIELDS:
+                setattr(self, f.name, np.ascontiguousarray(getattr(self, f.name)[order]))
+            return
+        if order.size and not 0 <= order.min() <= order.max() < self.n:
             raise IndexError(f"permute: an index outside 0..{self.n - 1}")
         for f in FIELDS:
             a = getattr(self, f.name)
-            if order.dtype == np.bool_:
-                setattr(self, f.name, np.ascontiguousarray(a[order]))
-            else:
-                out = np.empty((order.shape[0],) + a.shape[1:], a.dtype)
-                take_rows(a.reshape(a.shape[0], -1), order, out.reshape(out.shape[0], -1))
-                setattr(self, f.name, out)
+            out = np.empty((order.shape[0],) + a.shape[1:], a.dtype)
+            take_rows(a.reshape(a.shape[0], -1), order, out.reshape(out.shape[0], -1))
+            setattr(self, f.name, out)
 
     def copy(self) -> Particles:
         return Particles(**{f.name: getattr(self, f.name).copy() for f in FIELDS})

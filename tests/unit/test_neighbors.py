@@ -131,7 +131,9 @@ def test_half_list_single_pass_matches_two_pass(variable):
             assert set(nb[o[i]:o[i + 1]].tolist()) == set(ref_n[ref_o[i]:ref_o[i + 1]].tolist())
     # sorted by cell of the same grid: the cells behind are skipped, the list is the same
     order, bins = neighbors.sort_by_cell(x, g)
-    assert np.array_equal(order, neighbors.cell_order(x, g))
+    cx = np.clip(((x[:, 0] - g.lo_x) / g.cell).astype(int), 0, g.ncx - 1)
+    cy = np.clip(((x[:, 1] - g.lo_y) / g.cell).astype(int), 0, g.ncy - 1)
+    assert np.array_equal(order, np.argsort(cx * g.ncy + cy, kind="stable"))
     x, h = x[order], h[order]
     # the bins sort_by_cell hands on are those of the sorted positions
     again = neighbors.bin_particles(x, g.lo_x, g.lo_y, g.cell, g.ncx, g.ncy)
