@@ -156,36 +156,65 @@ def _near(xi, yi, hi, x, h, j, skin):
     return dx * dx + dy * dy < rc * rc
 
 
+@njit(inline="always")
+def _take(xi, yi, hi, x, h, j, skin, r, k, cap, slab):
+    """Row r's k-th entry j if j is near (``_near``); the row's new length."""
+    if _near(xi, yi, hi, x, h, j, skin):
+        if k < cap:
+            slab[r, k] = j
+        k += 1
+    return k
+
+
 @njit(parallel=True)
 def _scan_half(i0, i1, n, x, h, skin, rorder, rstart, gorder, gstart, lo_x, lo_y, cell, ncx,
                ncy, ordered, cap, slab, count):
     """The half list of each real particle i in [i0, i1) into row i - i0 of ``slab`` (up to
-    ``cap``; the true count goes to count[i]).  Real candidates come from the real particles'
-    bins, only j > i; with ``ordered`` (the reals sorted by cell id of this grid) the cells
-    before i's hold only j < i and are skipped.  Ghosts (all j > i) come from their own
-    bins."""
+    ``cap``; the true count goes to count[i]), cell by cell: a cell's real candidates, then
+    its ghosts.  Real candidates come from the real particles' bins, only j > i; ghosts (all
+    j > i) from their own bins.
+
+    With ``ordered`` (the reals sorted by cell id of this grid, so their bins are the
+    identity) the cells before i's hold only j < i and are skipped, i's own cell is read from
+    i + 1, and a run of cells of one column without ghosts is one stretch of indices, read
+    straight through: the same entries in the same order as cell by cell."""
     for r in prange(i1 - i0):
         i = i0 + r
         xi, yi, hi = x[i, 0], x[i, 1], h[i]
         cx = min(max(int((xi - lo_x) / cell), 0), ncx - 1)
         cy = min(max(int((yi - lo_y) / cell), 0), ncy - 1)
+        ay0, ay1 = max(cy - 1, 0), min(cy + 2, ncy)
         k = 0
         for ax in range(max(cx - 1, 0), min(cx + 2, ncx)):
-            for ay in range(max(cy - 1, 0), min(cy + 2, ncy)):
+            if ordered:
+                # the cells behind i's (its column's left, its own column's lower ones):
+                # their ghosts only
+                c0 = ax * ncy + (ay1 if ax < cx else cy if ax == cx else ay0)
+                for c in range(ax * ncy + ay0, c0):
+                    for q in range(gstart[c], gstart[c + 1]):
+                        k = _take(xi, yi, hi, x, h, n + gorder[q], skin, r, k, cap, slab)
+                if ax < cx:
+                    continue
+                c1 = ax * ncy + ay1
+                lo = rstart[c0] if ax > cx else i + 1
+                if gstart[c0] == gstart[c1]:  # no ghosts in these cells: one stretch
+                    for j in range(lo, rstart[c1]):
+                        k = _take(xi, yi, hi, x, h, j, skin, r, k, cap, slab)
+                    continue
+                for c in range(c0, c1):
+                    for j in range(max(rstart[c], lo), rstart[c + 1]):
+                        k = _take(xi, yi, hi, x, h, j, skin, r, k, cap, slab)
+                    for q in range(gstart[c], gstart[c + 1]):
+                        k = _take(xi, yi, hi, x, h, n + gorder[q], skin, r, k, cap, slab)
+                continue
+            for ay in range(ay0, ay1):
                 c = ax * ncy + ay
-                if not (ordered and (ax < cx or (ax == cx and ay < cy))):
-                    for q in range(rstart[c], rstart[c + 1]):
-                        j = rorder[q]
-                        if j > i and _near(xi, yi, hi, x, h, j, skin):
-                            if k < cap:
-                                slab[r, k] = j
-                            k += 1
+                for q in range(rstart[c], rstart[c + 1]):
+                    j = rorder[q]
+                    if j > i:
+                        k = _take(xi, yi, hi, x, h, j, skin, r, k, cap, slab)
                 for q in range(gstart[c], gstart[c + 1]):
-                    j = n + gorder[q]
-                    if _near(xi, yi, hi, x, h, j, skin):
-                        if k < cap:
-                            slab[r, k] = j
-                        k += 1
+                    k = _take(xi, yi, hi, x, h, n + gorder[q], skin, r, k, cap, slab)
         count[i] = k
 
 
