@@ -219,11 +219,19 @@ def _scan_half(i0, i1, n, x, h, skin, rorder, rstart, gorder, gstart, lo_x, lo_y
 
 
 @njit(parallel=True)
-def _compact(i0, i1, slab, offsets, nbr):
+def _compact(i0, i1, n, slab, offsets, nbr, far):
+    """Rows i0..i1 of ``slab`` into the list, and each row's largest real neighbour index
+    into ``far`` (``_far``'s, read on the way)."""
     for r in prange(i1 - i0):
-        o = offsets[i0 + r]
-        for k in range(offsets[i0 + r + 1] - o):
-            nbr[o + k] = slab[r, k]
+        i = i0 + r
+        o = offsets[i]
+        f = -1
+        for k in range(offsets[i + 1] - o):
+            j = slab[r, k]
+            nbr[o + k] = j
+            if j < n and j > f:
+                f = j
+        far[i] = max(f, i)
 
 
 #: particles a block of the half-list build scans at once (its scratch rows: BLOCK x cap)
@@ -232,7 +240,7 @@ BLOCK = 1 << 15
 
 def build_half(x: np.ndarray, h: np.ndarray, n: int, skin: float, g: Grid,
                ordered: bool = False, cap: int = 32, size_hint: int = 0,
-               block: int = BLOCK, bins=None):
+               block: int = BLOCK, bins=None, far=None):
     """The half list (j > i) of the first n particles among all of ``x`` (real then ghosts),
     in one pass, ``block`` particles at a time, into scratch rows of ``cap`` (a block is
     scanned again, wider, if a row overflows), each block compacted into the list as it is
@@ -241,7 +249,8 @@ def build_half(x: np.ndarray, h: np.ndarray, n: int, skin: float, g: Grid,
     one block's rows, not rows of ``cap`` for every particle.  ``ordered``: the first n
     particles are sorted by cell id of ``g`` (``sort_by_cell``), which lets the scan skip the
     cells behind each particle.  Rows do not depend on the blocking.  ``bins``: the reals'
-    (order, start) on ``g`` when the caller has them (``sort_by_cell``).
+    (order, start) on ``g`` when the caller has them (``sort_by_cell``).  ``far`` (n int64),
+    if given, receives each particle's largest real neighbour index, for ``strips``.
 
     Returns (offsets, nbr, width): CSR as ``build``, and the widest row (the next call's cap).
     """
@@ -254,6 +263,8 @@ def build_half(x: np.ndarray, h: np.ndarray, n: int, skin: float, g: Grid,
     offsets = np.zeros(n + 1, np.int64)
     buf = np.empty(max(size_hint or 16 * n, 1), np.int32)
     slab = np.empty((min(block, n), cap), np.int32)
+    if far is None:
+        far = np.empty(n, np.int64)
     i0 = 0
     while i0 < n:
         i1 = min(i0 + block, n)
@@ -270,7 +281,7 @@ def build_half(x: np.ndarray, h: np.ndarray, n: int, skin: float, g: Grid,
             grown = np.empty(max(int(offsets[i1]), int(1.5 * buf.shape[0])), np.int32)
             grown[:offsets[i0]] = buf[:offsets[i0]]
             buf = grown
-        _compact(i0, i1, slab, offsets, buf)
+        _compact(i0, i1, n, slab, offsets, buf, far)
         i0 = i1
     width = int(count.max()) if n else 0
     return offsets, buf[:offsets[n]], width
@@ -307,13 +318,15 @@ def _cut(n, far, size):
     return out
 
 
-def strips(offsets: np.ndarray, nbr: np.ndarray, n: int) -> np.ndarray:
+def strips(offsets: np.ndarray, nbr: np.ndarray, n: int, far=None) -> np.ndarray:
     """Strip boundaries b (b[0] = 0, b[-1] = n) of a half list: every real neighbour j of an
     i in [b[s], b[s+1]) lies below b[s+2], so strips of one parity never write to the same
-    particle (module docstring).  The size target depends on n only."""
+    particle (module docstring).  The size target depends on n only.  ``far``: the list's
+    largest real neighbour of each particle, if ``build_half`` gave it."""
     size = max(STRIP_MIN, n // 64)
-    far = np.empty(n, np.int64)
-    _far(n, offsets, nbr, far)
+    if far is None:
+        far = np.empty(n, np.int64)
+        _far(n, offsets, nbr, far)
     return _cut(n, far, size)
 
 

@@ -148,6 +148,15 @@ def test_half_list_single_pass_matches_two_pass(variable):
     ref_o, ref_n = neighbors.build(xa, ha, n, skin, half=True)
     for i in range(n):
         assert set(n1[o1[i]:o1[i + 1]].tolist()) == set(ref_n[ref_o[i]:ref_o[i + 1]].tolist())
+    # the largest real neighbour of each row, read while the rows are compacted (blocks of
+    # 7, so across block edges), is that of the finished list, and gives the same strips
+    far = np.full(n, -7, np.int64)
+    o4, n4, _ = neighbors.build_half(xa, ha, n, skin, g, ordered=True, bins=bins, far=far,
+                                     block=7)
+    reals = [[j for j in n4[o4[i]:o4[i + 1]].tolist() if j < n] for i in range(n)]
+    assert np.array_equal(far, [max(r + [i]) for i, r in enumerate(reals)])
+    assert any(far[i] > i for i in range(n)) and any(far[i] == i for i in range(n))
+    assert np.array_equal(neighbors.strips(o4, n4, n, far), neighbors.strips(o4, n4, n))
 
 
 def test_permute_reorders_every_field():

@@ -331,12 +331,14 @@ class ClassicHydro(HydroStage):
         self.rec = np.empty((total, len(classic.REC_FIELDS)))
         self.lrec = np.empty((total, 3)) if self.corrected else classic.NO_CORRECTION
         self._fill()
+        far = np.empty(p.n, np.int64)
         self.offsets, self.nbr, width = neighbors.build_half(
             xa, ha, p.n, self.skin, g, ordered=reorder, cap=self.cap,
-            size_hint=int(1.02 * self.list_size) + 64 if self.list_size else 0, bins=bins)
+            size_hint=int(1.02 * self.list_size) + 64 if self.list_size else 0, bins=bins,
+            far=far)
         self.list_size = int(self.nbr.shape[0])
         self.cap = max(self.cap, width)
-        self.strips = neighbors.strips(self.offsets, self.nbr, p.n)
+        self.strips = neighbors.strips(self.offsets, self.nbr, p.n, far)
         self.x_built, self.h_built = p.x.copy(), p.h.copy()
         self.rebuilds += 1
 
