@@ -88,7 +88,7 @@ def timings(sim: Simulation, repeat: int, clock=time.perf_counter) -> dict[str, 
     xa, ha = hydro._ghosts(reach)
     g = neighbors.grid(xa, ha, hydro.skin)
     _, bins = neighbors.sort_by_cell(p.x, g)  # the identity order, and the reals' bins
-    # a checkout from before 2026-12-22 has no ``far``: its strips find it themselves
+    # a checkout from before 90b5359 has no ``far``: its strips find it themselves
     far = np.empty(n, np.int64)
     kw = {"far": far} if "far" in inspect.signature(neighbors.build_half).parameters else {}
     out["list"] = best(lambda: neighbors.build_half(
