@@ -15,11 +15,13 @@ TATB, as there), and times, best of ``--repeat`` calls each:
   farthest real neighbour, which the list build reads on the way);
 - ``eos``: the smoothing lengths and p, c of every particle (``State.update``: the EOS, with
   the mixture solves of a reacting explosive).
+- ``kinetics``: the kinetics update of one step (the reacting case: MK-R's sub-steps, each
+  with its mixture solve), from the same state each call;
 - ``rebuild``: a whole reordering rebuild (``Hydro.rebuild``: the ghost maps, the sort by
   cell, the reordering of every particle array, the record, the list and its strips), on
   particles already in order.
 
-Calls that change the state are not timed (the kinetics, the integration).  For an A/B of two
+The integration is not timed.  For an A/B of two
 checkouts, run it in turn with each on the path, on the same machine, more than once:
 
     python benchmarks/kernels.py [--case inert reacting] [--side 450] [--repeat 30]
@@ -100,8 +102,35 @@ def timings(sim: Simulation, repeat: int, clock=time.perf_counter) -> dict[str, 
                          clock)
     out["eos"] = best(st.update, repeat, clock)
     out["rebuild"] = best(lambda: hydro.rebuild(reorder=True), repeat, clock)
+    kin = next((s for s in sim.stepper.stages if hasattr(s, "burn_rate")), None)
+    if kin is not None:
+        out["kinetics"] = _kinetics(sim, kin, repeat, clock)
     out["entries"] = float(nbr.shape[0])
     return out
+
+
+#: what a kinetics update changes, put back before each timed call
+KINETIC_FIELDS = ("e", "W", "aux", "p", "c", "p_front", "t_shock")
+
+
+def _kinetics(sim: Simulation, kin, repeat: int, clock) -> float:
+    """The shortest time of the kinetics stage's update over the last step's dt (MK-R's
+    sub-steps, each with its mixture solve), each call from the same state."""
+    p = sim.particles
+    t0 = sim.t
+    sim.advance(sim.problem.time.end)  # one step, for its dt
+    dt = sim.t - t0
+    saved = {k: getattr(p, k).copy() for k in KINETIC_FIELDS}
+    rate = kin.burn_rate.copy()
+    times = []
+    for _ in range(repeat + 1):
+        for k, v in saved.items():
+            getattr(p, k)[...] = v
+        kin.burn_rate[...] = rate
+        t0 = clock()
+        kin.finalize(sim.t, dt)
+        times.append(clock() - t0)
+    return min(times[1:])
 
 
 def main() -> None:
