@@ -74,8 +74,8 @@ def test_p2_runs_are_reused_only_from_the_same_code(tmp_path, monkeypatch):
 
 
 def test_p2_runs_in_two_processes_equal_the_serial_runs(tmp_path):
-    """``verify --jobs 2``: the problem-2 runs of a level, a kinetics at a time and coarsest
-    first, computed in two spawned processes, give the serial runs' x* to the bit."""
+    """``verify --jobs 2``: the problem-2 runs of a level, the longest first (finest n, SPH,
+    slowest screen), computed in two spawned processes, give the serial runs' x* to the bit."""
     from detsph.workflows.executor import Executor
     from detsph.workflows.verify import p2_tasks, p2_xstar
 
@@ -83,7 +83,13 @@ def test_p2_runs_in_two_processes_equal_the_serial_runs(tmp_path):
           "p2_kinetics": (("I&G", "lx17-ig1997"), ("MK-R", "tatb-mk"))}
     tasks = p2_tasks(tmp_path, lv)
     assert len(tasks) == 16
-    assert [t.args[2:4] for t in tasks[:5]] == [(300, "lx17-ig1997")] * 4 + [(600, "lx17-ig1997")]
+    assert [t.args[1:] for t in tasks[:5]] == [
+        (1.0, 600, "lx17-ig1997", "sph"), (1.0, 600, "tatb-mk", "sph"),
+        (1.35, 600, "lx17-ig1997", "sph"), (1.35, 600, "tatb-mk", "sph"),
+        (1.0, 600, "lx17-ig1997", "grid")]
+    assert {t.args[1:] for t in tasks} == {(U, n, m, c) for U in (1.0, 1.35) for n in (300, 600)
+                                           for m in ("lx17-ig1997", "tatb-mk")
+                                           for c in ("sph", "grid")}
     grid = [t for t in tasks if t.args[4] == "grid" and t.args[3] == "lx17-ig1997"]
     got = Executor(jobs=2).run(grid)
     for t, r in zip(grid, got, strict=True):

@@ -629,11 +629,14 @@ def p2_run(folder, U: float, n: int, material: str, code: str) -> dict:
 
 
 def p2_tasks(folder, lv: dict) -> list[Task]:
-    """The problem-2 runs of a verify level as independent tasks: the kinetics in the level's
-    order, each from its coarsest resolution up, so that a verify stopped part-way (they are
-    hours at ``full``) has kept whole resolutions of the first kinetics for the next start."""
-    runs = [(U, n, material, code) for _, material in lv["p2_kinetics"] for n in lv["p2_ns"]
-            for U in lv["p2"] for code in ("sph", "grid")]
+    """The problem-2 runs of a verify level as independent tasks, the longest first: finest
+    resolution first, SPH before the grid code, the slowest screen first (the longest run to
+    x*), the kinetics alternating.  With ``--jobs N`` the last runs to finish are then short
+    ones (no process idles behind an hour-long run), and a verify stopped part-way (they are
+    hours at ``full``) has kept its costliest runs for the next start."""
+    runs = [(U, n, material, code) for n in sorted(lv["p2_ns"], reverse=True)
+            for code in ("sph", "grid") for U in sorted(lv["p2"])
+            for _, material in lv["p2_kinetics"]]
     return [Task(f"p2 {m} {c} U={U:g} n={n}", p2_run, (str(folder), U, n, m, c))
             for U, n, m, c in runs]
 
