@@ -250,3 +250,42 @@ def test_specific_heat_units():
     assert parse_quantity("1.306 J/(g*K)", "specific_heat") == pytest.approx(1.306e-3)
     assert parse_quantity("0.9e-3 kJ/(g*K)", "specific_heat") == pytest.approx(0.9e-3)
     assert parse_quantity("900 J/g/K", "specific_heat") == pytest.approx(0.9)
+
+
+def test_update_changed_is_update_state():
+    """``eos.update_changed`` (the EOS refresh after a programmed-burn lighting) gives
+    ``update_state``'s bits: it solves again the changed particles and every mixed one of a
+    mixture (whose solve starts from its warm start), and the p, c it leaves are those a full
+    pass would compute again.  Stale values of the particles it must solve are made NaN, so
+    skipping one fails."""
+    from detsph.solver.tables import MaterialTables
+
+    mix, inert = materials.get("tatb-mk"), materials.get(SHIPPED[0])
+    tb = MaterialTables.pack([mix, inert])
+    rng = np.random.default_rng(3)
+    n = 600
+    mat = (rng.random(n) < 0.3).astype(np.int32)  # 30 % inert
+    rho0 = np.array([mix.rho0, inert.rho0])[mat]
+    rho = rho0 * (1.0 + 0.3 * rng.random(n))
+    e = 4.0 * rng.random(n)
+    phase = rng.integers(0, 3, n)  # unreacted, burnt, mixed
+    W = np.select([phase == 0, phase == 1], [1.0, 0.0], rng.uniform(0.05, 0.95, n))
+    W[mat == 1] = 0.0
+    aux = np.column_stack([np.full(n, -1.0), e])
+    p, c = np.zeros(n), np.zeros(n)
+    args = (mat, tb.eos_kind, tb.eos_par, tb.pmin, rho, e, W, aux)
+    eos.update_state(n, *args, p, c)
+    changed = rng.random(n) < 0.1
+    W[changed & (mat == 0)] = 0.0  # lit
+    e[changed] += 1.5
+    ref = [a.copy() for a in (aux, p, c)]
+    fails = eos.update_state(n, mat, tb.eos_kind, tb.eos_par, tb.pmin, rho, e, W, ref[0],
+                             ref[1], ref[2])
+    mixed = (mat == 0) & (W > 1e-4) & (W < 1 - 1e-4)
+    assert mixed.sum() > 50 and (changed & ~mixed).sum() > 20
+    p[changed | mixed] = np.nan
+    c[changed | mixed] = np.nan
+    got = eos.update_changed(n, changed, *args, p, c)
+    assert got == fails
+    for a, b in zip((aux, p, c), ref, strict=True):
+        np.testing.assert_array_equal(a, b)

@@ -21,14 +21,17 @@ def light_one(t, t_light, W, e, q):
 
 
 @njit(parallel=True)
-def light(n, t, t_light, W, e, mass, mat, q):
-    """Burn every particle whose lighting time has come: W -> 0, e += Q W.
+def light(n, t, t_light, W, e, mass, mat, q, lit):
+    """Burn every particle whose lighting time has come: W -> 0, e += Q W; lit[i] says
+    whether particle i burnt in this call (its state changed).
 
     Returns the chemical energy released in this call (sum of m Q W), for the energy balance.
     """
     released = 0.0
     for i in prange(n):
+        w0 = W[i]
         W[i], e[i], dq = light_one(t, t_light[i], W[i], e[i], q[mat[i]])
+        lit[i] = W[i] != w0
         released += mass[i] * dq
     return released
 

@@ -38,7 +38,7 @@ NPAR_MAT = mixture.NPAR_MIX
 
 __all__ = ["ALL_KINDS", "JWL", "KINDS", "MG_TAIT", "MG_USUP", "MIXTURE", "MODULES", "NPAR",
            "NPAR_MAT", "POLYTROPIC", "energy_of", "mixture", "state", "temperature_of",
-           "update_one", "update_state"]
+           "update_changed", "update_one", "update_state"]
 
 
 @njit(inline="always")
@@ -73,5 +73,31 @@ def update_state(n, mat, kind, par, pmin, rho, e, W, aux, p, c):
         bf = 0
         for i in range(i0, i1):
             bf += update_one(i, mat, kind, par, pmin, rho, e, W, aux, p, c)
+        fails += bf
+    return fails
+
+
+@njit(inline="always")
+def reads_warm_start(k, kind, W):
+    """Whether a particle of material k at reaction progress W is solved from its warm start
+    (a mixed particle of a mixture: its solve is not a function of (rho, e, W) alone)."""
+    return kind[k] == MIXTURE and W > mixture.W_PURE and W < 1.0 - mixture.W_PURE
+
+
+@njit(parallel=True)
+def update_changed(n, changed, mat, kind, par, pmin, rho, e, W, aux, p, c):
+    """``update_state`` after only the particles with ``changed[i]`` have a new (rho, e, W):
+    those, and every mixed particle (``reads_warm_start``), are solved again, as
+    ``update_state`` would.  Every other particle's p, c are a function of its unchanged
+    (rho, e) and stay: the same bits as ``update_state``, without its pass over the pure
+    phases.  Returns the number of mixture solves that failed."""
+    fails = 0
+    iters, rounds = interleaved(n)
+    for kk in prange(iters):
+        i0, i1 = block_range(dealt(kk, rounds), n)
+        bf = 0
+        for i in range(i0, i1):
+            if changed[i] or reads_warm_start(mat[i], kind, W[i]):
+                bf += update_one(i, mat, kind, par, pmin, rho, e, W, aux, p, c)
         fails += bf
     return fails

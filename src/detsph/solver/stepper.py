@@ -183,6 +183,15 @@ class State:
                                            p.rho, p.e, p.W, p.aux, p.p, p.c)
         self.clock.lap("eos", t0)
 
+    def update_changed(self, changed: np.ndarray) -> None:
+        """``update`` after only the particles with ``changed`` have a new e and W (their
+        density, and so every h, unchanged): ``eos.update_changed``, the same bits."""
+        p, t = self.p, self.tables
+        t0 = self.clock.now()
+        self.eos_fails += eos.update_changed(p.n, changed, p.material, t.eos_kind, t.eos_par,
+                                             t.pmin, p.rho, p.e, p.W, p.aux, p.p, p.c)
+        self.clock.lap("eos", t0)
+
 
 class Stage:
     """A part of the step (module docstring).  Subclasses override what they need; a stage
@@ -523,14 +532,18 @@ class ProgrammedBurn(Stage):
         d_max = state.tables.max_speed
         self.dt_burn = state.problem.domain.dx / d_max if d_max > 0 else np.inf
         self.released = 0.0
+        self.lit = np.zeros(state.p.n, np.bool_)  # the particles the last call lit
 
     def rates(self, t: float) -> None:
         p, tb = self.state.p, self.state.tables
         t0 = self.state.clock.now()
-        self.released = programmed.light(p.n, t, p.t_light, p.W, p.e, p.mass, p.material, tb.q)
+        if self.lit.shape[0] != p.n:
+            self.lit = np.zeros(p.n, np.bool_)
+        self.released = programmed.light(p.n, t, p.t_light, p.W, p.e, p.mass, p.material, tb.q,
+                                         self.lit)
         self.state.clock.lap("programmed", t0)
-        if self.released > 0.0:
-            self.state.update()
+        if self.lit.any():
+            self.state.update_changed(self.lit)
 
     def dt_vote(self, t: float) -> dict[str, float]:
         p = self.state.p
