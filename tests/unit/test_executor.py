@@ -52,6 +52,23 @@ def _stubborn():
     raise _Stubborn(15, "step 7")
 
 
+def _until_term(folder: str, name: str):
+    """Like a run (``solver.simulation``): mark its start, then catch SIGTERM and stop at the
+    next step with an exception (at most a minute)."""
+    import signal
+
+    (Path(folder) / name).write_text("started")
+    stop = []
+    old = signal.signal(signal.SIGTERM, lambda signum, frame: stop.append(signum))
+    deadline = time.monotonic() + 60
+    try:
+        while not stop and time.monotonic() < deadline:
+            time.sleep(0.05)
+    finally:
+        signal.signal(signal.SIGTERM, old)
+    raise RuntimeError(f"{name} interrupted")
+
+
 def test_thread_split(monkeypatch):
     monkeypatch.setattr(numba.config, "NUMBA_NUM_THREADS", 16)
     assert ex.thread_budget() == 16
@@ -157,3 +174,47 @@ def test_workers_do_not_outlive_a_killed_study():
         time.sleep(0.2)
         alive = [w for w in pids if running(w)]
     assert not alive
+
+
+def test_workers_of_a_killed_study_start_no_queued_task(tmp_path):
+    """A variant catches SIGTERM and stops with an error, as a run does. When its study is
+    killed, the worker must not go on to the tasks the pool had already queued to it
+    (``_orphaned``): here four tasks in two processes, the study killed while the first two
+    run; the other two never start, and the workers end."""
+    import signal
+    import subprocess
+
+    code = ("import sys\n"
+            f"sys.path.insert(0, {str(Path(__file__).parent)!r})\n"
+            "from test_executor import _until_term\n"
+            "from detsph.workflows.executor import Executor, Task\n"
+            "Executor(jobs=2).run(\n"
+            f"    [Task(f't{{k}}', _until_term, ({str(tmp_path)!r}, f't{{k}}')) "
+            "for k in range(4)])")
+    parent = subprocess.Popen([sys.executable, "-c", code])
+    deadline = time.time() + 120
+    while not all((tmp_path / f"t{k}").exists() for k in (0, 1)) and time.time() < deadline:
+        time.sleep(0.1)
+    assert (tmp_path / "t0").exists() and (tmp_path / "t1").exists()
+    out = subprocess.run(["pgrep", "-P", str(parent.pid), "-f", "spawn_main"],
+                         capture_output=True, text=True).stdout
+    pids = [int(w) for w in out.split()]
+    assert len(pids) == 2
+    parent.send_signal(signal.SIGKILL)
+    parent.wait()
+
+    def running(pid):
+        try:
+            return Path(f"/proc/{pid}/stat").read_text().split()[2] != "Z"
+        except OSError:
+            return False
+
+    deadline = time.time() + 30
+    alive = pids
+    while alive and time.time() < deadline:
+        time.sleep(0.2)
+        alive = [w for w in pids if running(w)]
+    for w in alive:  # leave no process behind when the check fails
+        os.kill(w, signal.SIGKILL)
+    assert not alive
+    assert not (tmp_path / "t2").exists() and not (tmp_path / "t3").exists()

@@ -82,6 +82,7 @@ def threads_per_task(jobs: int, threads: int | None = None) -> int:
 
 # ----------------------------------------------------------------------------- worker side
 _STARTED = None  # in a pool worker: the queue on which it says which task it starts
+_PARENT = None  # in a pool worker: the study's process id
 
 
 def _init_worker(started, parent: int | None = None) -> None:
@@ -89,10 +90,20 @@ def _init_worker(started, parent: int | None = None) -> None:
     own handler: Ctrl-C checkpoints and stops a running variant instead of killing it); on
     Linux, ask for SIGTERM when the study's process dies, so that a study killed with SIGTERM
     or SIGKILL does not leave its workers running (a running variant checkpoints and stops)."""
-    global _STARTED
+    global _STARTED, _PARENT
     _STARTED = started
+    _PARENT = parent
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     _term_with_parent(parent)
+
+
+def _orphaned() -> bool:
+    """In a pool worker on Linux: whether the study's process has died (the worker was
+    handed to another parent).  The signal of the parent's death comes once, and a running
+    variant catches it to stop with a checkpoint; the worker would then go on to the tasks the
+    pool had queued to it, or wait for more for ever."""
+    return (_PARENT is not None and sys.platform.startswith("linux")
+            and os.getppid() != _PARENT)
 
 
 def _term_with_parent(parent: int | None) -> None:
@@ -125,7 +136,11 @@ def _portable(exc: BaseException) -> BaseException:
 
 def run_task(index: int, fn: Callable, args: tuple, threads: int | None):
     """Run one task in a worker: set the Numba thread count first, then ``fn(*args)``; the
-    result and the wall-clock seconds it took."""
+    result and the wall-clock seconds it took.  A worker whose study has died starts nothing
+    and, after the task the death's SIGTERM stopped, does not wait for more: it ends itself
+    with SIGTERM (``_orphaned``)."""
+    if _orphaned():
+        os.kill(os.getpid(), signal.SIGTERM)
     if threads:
         numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
     if _STARTED is not None:
@@ -138,6 +153,9 @@ def run_task(index: int, fn: Callable, args: tuple, threads: int | None):
         if portable is exc:
             raise
         raise portable from None
+    finally:
+        if _orphaned():  # no one to report to
+            os.kill(os.getpid(), signal.SIGTERM)
     return result, time.perf_counter() - start
 
 
