@@ -35,6 +35,8 @@ VARIANTS = {
     "h1.1": ("tatb-mk", ("sph.h_factor=1.1",), "MK-R, h = 1.1 dx"),
     "ig": ("lx17-ig1997", (), "I&G (lx17-ig1997), the deck"),
     "inert": ("lx17-reactant", (), "inert reactant (lx17-reactant), the deck"),
+    "inert-h1.1": ("lx17-reactant", ("sph.h_factor=1.1",), "inert reactant, h = 1.1 dx"),
+    "rows8": ("tatb-mk", ("domain.rows=8",), "MK-R, eight rows across the strip"),
 }
 
 
