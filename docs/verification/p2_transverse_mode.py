@@ -37,7 +37,15 @@ VARIANTS = {
     "inert": ("lx17-reactant", (), "inert reactant (lx17-reactant), the deck"),
     "inert-h1.1": ("lx17-reactant", ("sph.h_factor=1.1",), "inert reactant, h = 1.1 dx"),
     "rows8": ("tatb-mk", ("domain.rows=8",), "MK-R, eight rows across the strip"),
+    # the screen made of the explosive too, at rest density and zero energy, at 1.86 km/s: the
+    # same 0.93 km/s and 8.3 GPa behind the shocks as the Al screen at 0.72 km/s, no contact
+    "self": ("lx17-reactant", ("materials.screen.from='lx17-reactant'",
+                               "regions.0.density='1.905 g/cm3'", "regions.0.energy='0 kJ/g'",
+                               "regions.0.velocity=['1.86 km/s', '0 km/s']"),
+             "inert self-impact (the screen of the explosive too, 1.86 km/s)"),
 }
+#: the materials whose |v_y| a variant tracks (default: the explosive)
+TRACKED = {"self": ("he", "screen")}
 
 
 def run(out: Path, name: str, U: float, n: int, t_end: float) -> Path:
@@ -69,9 +77,10 @@ def contact_mode(s, row_ids: np.ndarray, depth: float = 0.1) -> float:
     return float(d[near].max()) if near.any() else 0.0
 
 
-def history(folder: Path, t_end: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(t, the largest |v_y| of the explosive, ``contact_mode``) over the run's snapshots up
-    to t_end."""
+def history(folder: Path, t_end: float, tracked: tuple[str, ...] = ("he",)
+            ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(t, the largest |v_y| of the ``tracked`` materials, ``contact_mode``) over the run's
+    snapshots up to t_end."""
     t, vy, pm = [], [], []
     row_ids = None
     for s in read_run(folder).snapshots:
@@ -82,9 +91,9 @@ def history(folder: Path, t_end: float) -> tuple[np.ndarray, np.ndarray, np.ndar
             row_ids = s["id"][he0 & (s["x"][:, 1] == y_mid)]
         if s.t > t_end + 1e-9:
             break
-        he = s["material"] == s.material_names.index("he")
+        sel = np.isin(s["material"], [s.material_names.index(m) for m in tracked])
         t.append(s.t)
-        vy.append(float(np.abs(s["v"][he, 1]).max()))
+        vy.append(float(np.abs(s["v"][sel, 1]).max()))
         pm.append(contact_mode(s, row_ids))
     return np.array(t), np.array(vy), np.array(pm)
 
@@ -100,7 +109,8 @@ def main() -> None:
     a.out.mkdir(parents=True, exist_ok=True)
     rows = {}
     for name in a.variants:
-        rows[name] = history(run(a.out, name, a.U, a.n, a.t_end), a.t_end)
+        rows[name] = history(run(a.out, name, a.U, a.n, a.t_end), a.t_end,
+                             TRACKED.get(name, ("he",)))
     times = rows[a.variants[0]][0]
     with open(a.out / "transverse_mode.csv", "w", newline="") as f:
         w = csv.writer(f)
