@@ -69,6 +69,41 @@ def _until_term(folder: str, name: str):
     raise RuntimeError(f"{name} interrupted")
 
 
+def _kill_study(parent) -> list[int]:
+    """SIGKILL the study process ``parent`` (a Popen) and return its pool workers' pids."""
+    import signal
+    import subprocess
+
+    out = subprocess.run(["pgrep", "-P", str(parent.pid), "-f", "spawn_main"],
+                         capture_output=True, text=True).stdout
+    pids = [int(w) for w in out.split()]
+    parent.send_signal(signal.SIGKILL)
+    parent.wait()
+    return pids
+
+
+def _still_running(pids: list[int], seconds: float) -> list[int]:
+    """The processes of ``pids`` still running after up to ``seconds`` (a zombie has exited:
+    its parent, init, has not reaped it yet); those are then killed, so a failing check leaves
+    no process behind."""
+    import signal
+
+    def running(pid):
+        try:
+            return Path(f"/proc/{pid}/stat").read_text().split()[2] != "Z"
+        except OSError:
+            return False
+
+    deadline = time.time() + seconds
+    alive = pids
+    while alive and time.time() < deadline:
+        time.sleep(0.2)
+        alive = [w for w in pids if running(w)]
+    for w in alive:
+        os.kill(w, signal.SIGKILL)
+    return alive
+
+
 def test_thread_split(monkeypatch):
     monkeypatch.setattr(numba.config, "NUMBA_NUM_THREADS", 16)
     assert ex.thread_budget() == 16
@@ -146,7 +181,6 @@ def test_scheduler_without_the_cluster_extra_is_a_clear_error(monkeypatch):
 def test_workers_do_not_outlive_a_killed_study():
     """A study (here: two sleeping tasks in two processes) killed with SIGKILL takes its pool
     workers with it: they get SIGTERM when their parent dies (``_term_with_parent``)."""
-    import signal
     import subprocess
 
     code = ("import time\n"
@@ -156,24 +190,9 @@ def test_workers_do_not_outlive_a_killed_study():
     parent = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
     for _ in range(2):  # both workers have started their task (after their initializer)
         assert "started" in parent.stdout.readline()
-    out = subprocess.run(["pgrep", "-P", str(parent.pid), "-f", "spawn_main"],
-                         capture_output=True, text=True).stdout
-    pids = [int(w) for w in out.split()]
+    pids = _kill_study(parent)
     assert len(pids) == 2
-    parent.send_signal(signal.SIGKILL)
-    parent.wait()
-    def running(pid):
-        try:  # a zombie has exited; its parent (init) has not reaped it yet
-            return Path(f"/proc/{pid}/stat").read_text().split()[2] != "Z"
-        except OSError:
-            return False
-
-    deadline = time.time() + 20
-    alive = pids
-    while alive and time.time() < deadline:
-        time.sleep(0.2)
-        alive = [w for w in pids if running(w)]
-    assert not alive
+    assert not _still_running(pids, 20)
 
 
 def test_workers_of_a_killed_study_start_no_queued_task(tmp_path):
@@ -181,7 +200,6 @@ def test_workers_of_a_killed_study_start_no_queued_task(tmp_path):
     killed, the worker must not go on to the tasks the pool had already queued to it
     (``_orphaned``): here four tasks in two processes, the study killed while the first two
     run; the other two never start, and the workers end."""
-    import signal
     import subprocess
 
     code = ("import sys\n"
@@ -196,25 +214,7 @@ def test_workers_of_a_killed_study_start_no_queued_task(tmp_path):
     while not all((tmp_path / f"t{k}").exists() for k in (0, 1)) and time.time() < deadline:
         time.sleep(0.1)
     assert (tmp_path / "t0").exists() and (tmp_path / "t1").exists()
-    out = subprocess.run(["pgrep", "-P", str(parent.pid), "-f", "spawn_main"],
-                         capture_output=True, text=True).stdout
-    pids = [int(w) for w in out.split()]
+    pids = _kill_study(parent)
     assert len(pids) == 2
-    parent.send_signal(signal.SIGKILL)
-    parent.wait()
-
-    def running(pid):
-        try:
-            return Path(f"/proc/{pid}/stat").read_text().split()[2] != "Z"
-        except OSError:
-            return False
-
-    deadline = time.time() + 30
-    alive = pids
-    while alive and time.time() < deadline:
-        time.sleep(0.2)
-        alive = [w for w in pids if running(w)]
-    for w in alive:  # leave no process behind when the check fails
-        os.kill(w, signal.SIGKILL)
-    assert not alive
+    assert not _still_running(pids, 30)
     assert not (tmp_path / "t2").exists() and not (tmp_path / "t3").exists()
