@@ -44,8 +44,13 @@ VARIANTS = {
                                "regions.0.velocity=['1.86 km/s', '0 km/s']"),
              "inert self-impact (the screen of the explosive too, 1.86 km/s)"),
 }
+_SELF = VARIANTS["self"][1][:3]
+VARIANTS["self-weak"] = ("lx17-reactant", (*_SELF, "regions.0.velocity=['0.93 km/s', '0 km/s']"),
+                         "inert self-impact at 0.93 km/s (3.5 GPa)")
+VARIANTS["self-cfl0.15"] = ("lx17-reactant", (*VARIANTS["self"][1], "time.cfl=0.15"),
+                            "inert self-impact, 1.86 km/s, time step halved (cfl 0.15)")
 #: the materials whose |v_y| a variant tracks (default: the explosive)
-TRACKED = {"self": ("he", "screen")}
+TRACKED = {k: ("he", "screen") for k in ("self", "self-weak", "self-cfl0.15")}
 
 
 def run(out: Path, name: str, U: float, n: int, t_end: float) -> Path:
