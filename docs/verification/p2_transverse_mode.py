@@ -26,6 +26,10 @@ from detsph import Simulation, load_deck
 from detsph.io import read_run
 from detsph.workflows.verify import al_screen_state
 
+#: the screen of a self-impact: the explosive's own reactant at rest density and zero energy
+SELF_SCREEN = ("materials.screen.from='lx17-reactant'", "regions.0.density='1.905 g/cm3'",
+               "regions.0.energy='0 kJ/g'")
+
 #: name -> (explosive's material set, deck overrides, label)
 VARIANTS = {
     "base": ("tatb-mk", (), "MK-R (tatb-mk), the deck (corrected gradient)"),
@@ -37,18 +41,16 @@ VARIANTS = {
     "inert": ("lx17-reactant", (), "inert reactant (lx17-reactant), the deck"),
     "inert-h1.1": ("lx17-reactant", ("sph.h_factor=1.1",), "inert reactant, h = 1.1 dx"),
     "rows8": ("tatb-mk", ("domain.rows=8",), "MK-R, eight rows across the strip"),
-    # the screen made of the explosive too, at rest density and zero energy, at 1.86 km/s: the
-    # same 0.93 km/s and 8.3 GPa behind the shocks as the Al screen at 0.72 km/s, no contact
-    "self": ("lx17-reactant", ("materials.screen.from='lx17-reactant'",
-                               "regions.0.density='1.905 g/cm3'", "regions.0.energy='0 kJ/g'",
-                               "regions.0.velocity=['1.86 km/s', '0 km/s']"),
+    # the screen made of the explosive too, at 1.86 km/s: the same 0.93 km/s and 8.3 GPa
+    # behind the shocks as the Al screen at 0.72 km/s, and no density jump at the contact
+    "self": ("lx17-reactant", (*SELF_SCREEN, "regions.0.velocity=['1.86 km/s', '0 km/s']"),
              "inert self-impact (the screen of the explosive too, 1.86 km/s)"),
+    "self-weak": ("lx17-reactant", (*SELF_SCREEN, "regions.0.velocity=['0.93 km/s', '0 km/s']"),
+                  "inert self-impact at 0.93 km/s (3.5 GPa)"),
+    "self-cfl0.15": ("lx17-reactant", (*SELF_SCREEN, "regions.0.velocity=['1.86 km/s', '0 km/s']",
+                                       "time.cfl=0.15"),
+                     "inert self-impact, 1.86 km/s, time step halved (cfl 0.15)"),
 }
-_SELF = VARIANTS["self"][1][:3]
-VARIANTS["self-weak"] = ("lx17-reactant", (*_SELF, "regions.0.velocity=['0.93 km/s', '0 km/s']"),
-                         "inert self-impact at 0.93 km/s (3.5 GPa)")
-VARIANTS["self-cfl0.15"] = ("lx17-reactant", (*VARIANTS["self"][1], "time.cfl=0.15"),
-                            "inert self-impact, 1.86 km/s, time step halved (cfl 0.15)")
 #: the materials whose |v_y| a variant tracks (default: the explosive)
 TRACKED = {k: ("he", "screen") for k in ("self", "self-weak", "self-cfl0.15")}
 

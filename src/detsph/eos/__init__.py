@@ -81,7 +81,7 @@ def update_state(n, mat, kind, par, pmin, rho, e, W, aux, p, c):
 def reads_warm_start(k, kind, W):
     """Whether a particle of material k at reaction progress W is solved from its warm start
     (a mixed particle of a mixture: its solve is not a function of (rho, e, W) alone)."""
-    return kind[k] == MIXTURE and W > mixture.W_PURE and W < 1.0 - mixture.W_PURE
+    return kind[k] == MIXTURE and mixture.is_mixed(W)
 
 
 @njit(parallel=True)

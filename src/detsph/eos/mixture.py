@@ -81,6 +81,14 @@ def _wood(rho, phi, W, p_r, c_r, c_p):
 
 
 @njit(inline="always")
+def is_mixed(W):
+    """Whether reaction progress W is a mixed state, which ``solve`` hands to the equilibrium
+    solve from its warm start (``solve_mixed``); outside it a phase is pure, and its state is
+    a function of (rho, e) alone."""
+    return W > W_PURE and W < 1.0 - W_PURE
+
+
+@njit(inline="always")
 def solve(par, pmin, rho, e, W, phi0, er0):
     """Mixture state: (p, c, phi, e_r, ok).  phi0, er0: warm start (phi0 outside (0, 1):
     none).  A pure phase is evaluated in place (inlined into the caller's loop: most
