@@ -40,6 +40,10 @@ VARIANTS = {
     "ig": ("lx17-ig1997", (), "I&G (lx17-ig1997), the deck"),
     "inert": ("lx17-reactant", (), "inert reactant (lx17-reactant), the deck"),
     "inert-h1.1": ("lx17-reactant", ("sph.h_factor=1.1",), "inert reactant, h = 1.1 dx"),
+    "h1.5": ("tatb-mk", ("sph.h_factor=1.5",), "MK-R, h = 1.5 dx"),
+    "inert-h1.5": ("lx17-reactant", ("sph.h_factor=1.5",), "inert reactant, h = 1.5 dx"),
+    "h2.0": ("tatb-mk", ("sph.h_factor=2.0",), "MK-R, h = 2 dx"),
+    "inert-h2.0": ("lx17-reactant", ("sph.h_factor=2.0",), "inert reactant, h = 2 dx"),
     "rows8": ("tatb-mk", ("domain.rows=8",), "MK-R, eight rows across the strip"),
     # the screen made of the explosive too, at 1.86 km/s: the same 0.93 km/s and 8.3 GPa
     # behind the shocks as the Al screen at 0.72 km/s, and no density jump at the contact

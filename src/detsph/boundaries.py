@@ -14,6 +14,12 @@ Each side of the domain is one of
   which is odd, so the mirror continues each smoothly; what makes the axis a side of its own
   is the hoop terms' treatment next to it (``hydro.rz``, docs/method.md §9).
 
+A particle that the corrector carries across a mirror side (a jet against a wall, a lattice
+mode near one) is put back by ``reflect``: its position is mirrored into the domain and its
+normal velocity reversed, the elastic bounce the ghosts stand for.  Without it the particle's
+own ghost, now inside, would push it further out.  The count is kept in the run's manifest
+(``wall_reflections``); an ordinary run has none.
+
 A ghost is a map (src, sign, offset): x_g = sign * x_src + offset (per component) and
 v_g = sign * v_src.  Ghosts are generated in two passes (x sides, then y sides from the real
 particles and the x ghosts) so that corners get their images too.  The map is fixed between
@@ -25,7 +31,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .jit import njit
+from .jit import njit, prange
 from .problem import Boundaries, Domain
 
 #: the side types made of mirror ghosts (no particle may cross them)
@@ -43,6 +49,18 @@ class GhostMap:
         for axis, (lo, hi), side in ((0, self.domain.x, "left"), (1, self.domain.y, "bottom")):
             if self.boundary.side(side) == "periodic":
                 x[:, axis] = lo + np.mod(x[:, axis] - lo, hi - lo)
+
+    def mirror_limits(self, margin: float = 0.0) -> tuple[float, float, float, float]:
+        """(lo_x, lo_y, hi_x, hi_y): the mirror sides' coordinates, moved out by ``margin``
+        (-inf / +inf for a side that is not a mirror)."""
+        lo, hi = [-np.inf, -np.inf], [np.inf, np.inf]
+        for axis, (a, b), (s_lo, s_hi) in ((0, self.domain.x, ("left", "right")),
+                                           (1, self.domain.y, ("bottom", "top"))):
+            if self.boundary.side(s_lo) in MIRROR_SIDES:
+                lo[axis] = a - margin
+            if self.boundary.side(s_hi) in MIRROR_SIDES:
+                hi[axis] = b + margin
+        return lo[0], lo[1], hi[0], hi[1]
 
     def generate(self, x: np.ndarray, reach: float):
         """Ghost map for real positions x: (src, sign (G,2), offset (G,2)).
@@ -125,3 +143,32 @@ def _select(x, axis, mirror, a, b, c):
             out[k] = i
             k += 1
     return out
+
+
+@njit(inline="always")
+def reflect_one(i, x, v, lo0, lo1, hi0, hi1):
+    """Mirror particle i back across a mirror side it has crossed (``lo*`` / ``hi*`` the
+    sides, +-inf for none; ``GhostMap.mirror_limits``): x -> 2 x_side - x and the normal
+    velocity reversed.  The number of sides it was reflected across (0, 1 or 2)."""
+    k = 0
+    for a in range(2):
+        lo = lo0 if a == 0 else lo1
+        hi = hi0 if a == 0 else hi1
+        if x[i, a] < lo:
+            x[i, a] = 2.0 * lo - x[i, a]
+            v[i, a] = -v[i, a]
+            k += 1
+        elif x[i, a] > hi:
+            x[i, a] = 2.0 * hi - x[i, a]
+            v[i, a] = -v[i, a]
+            k += 1
+    return k
+
+
+@njit(parallel=True)
+def reflect(n, x, v, lo0, lo1, hi0, hi1):
+    """``reflect_one`` for every particle; the number of reflections."""
+    k = 0
+    for i in prange(n):
+        k += reflect_one(i, x, v, lo0, lo1, hi0, hi1)
+    return k

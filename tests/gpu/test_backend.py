@@ -26,6 +26,7 @@ import pytest
 pytest.importorskip("numba_cuda")
 
 import detsph  # noqa: E402
+from detsph.deck import problem_from_dict  # noqa: E402
 from detsph.solver.simulation import Simulation  # noqa: E402
 
 HERE = Path(__file__).parent
@@ -165,6 +166,28 @@ def test_scheme_options_match_cpu():
     assert out["cpu"][1] == out["gpu"][1]
     rho = out["gpu"][0]["rho"]
     assert np.unique(np.round(rho, 6)).size > 2  # the smoothed interface is there
+
+
+def test_particles_that_cross_a_wall_are_mirrored_back_as_on_the_cpu():
+    """``boundaries.reflect`` on the device (``k_reflect``): pressureless gas with no viscosity
+    flying into the box's walls (tests/verification/test_wall_bounce.py) lands where the CPU
+    puts it, bit for bit (no pair force acts), with the same count of reflections."""
+    deck = {"time": {"end": "0.4 us"}, "resolution": {"n": 4},
+            "domain": {"x": ["0 mm", "1 mm"], "y": ["0 mm", "1 mm"]},
+            "boundary": {"left": "wall", "right": "wall", "bottom": "symmetry", "top": "wall"},
+            "sph": {"alpha": 0.0, "beta": 0.0, "gradient": "kernel"},
+            "materials": {"gas": {"from": "ideal-gas-1.4"}},
+            "regions": [{"material": "gas", "energy": "0 kJ/g",
+                         "velocity": ["-3 km/s", "2 km/s"]}]}
+    out = {}
+    for dev in ("cpu", "gpu"):
+        sim = Simulation(problem_from_dict({**deck, "run": {"device": dev}}))
+        while sim.t < 0.4 - 1e-12:
+            sim.advance(min(0.4, sim.t + 0.02))
+        out[dev] = (_state(sim), sim.stepper.stats()["wall_reflections"])
+    for k in ("x", "v"):
+        assert np.array_equal(out["cpu"][0][k], out["gpu"][0][k]), k
+    assert out["cpu"][1] == out["gpu"][1] >= 16
 
 
 def test_gpu_restarts_bit_for_bit_and_on_the_cpu():

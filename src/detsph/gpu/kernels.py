@@ -30,6 +30,7 @@ import math
 
 from numba import cuda
 
+from ..boundaries import reflect_one
 from ..burn.kinetics import react_one
 from ..burn.programmed import light_one
 from ..eos import update_one
@@ -254,6 +255,14 @@ def k_outside(n, x, lo, hi, flag):
         for a in range(2):
             out = out or x[i, a] < lo[a] or x[i, a] > hi[a]
         flag[i] = 1.0 if out else 0.0
+
+
+@cuda.jit
+def k_reflect(n, x, v, lo0, lo1, hi0, hi1, count):
+    """Mirror particles back across the mirror sides they crossed (``boundaries.reflect``)."""
+    i = cuda.grid(1)
+    if i < n:
+        count[i] += reflect_one(i, _a(x), _a(v), lo0, lo1, hi0, hi1)
 
 
 @cuda.jit

@@ -23,6 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import neighbors
+from ..boundaries import GhostMap
 from ..burn import kinetics
 from ..hydro import classic
 from ..particles import FIELDS, Particles
@@ -268,6 +269,9 @@ class GpuHydro(HydroStage):
         self._host_list = None
         self.rebuilds = 0
         self.n_ghosts = 0
+        dom, bnd = state.problem.domain, state.problem.boundary
+        self.walls = GhostMap(dom, bnd).mirror_limits()
+        self.reflections = Counter(n)  # ``boundaries.reflect``
         state.update()
         self.rebuild(reorder=True)
 
@@ -404,6 +408,7 @@ class GpuHydro(HydroStage):
         f1 = self.evaluate(self.f1)
         _go(K.k_advance, n, dt, x0, v0, r0, e0, d.v, f1.dv, f1.drho, f1.de, d.x, d.v, d.rho,
             d.e, d.rho_ref, False)
+        _go(K.k_reflect, n, d.x, d.v, *self.walls, self.reflections.d)
         st.update()
         return 0.0
 
@@ -416,12 +421,14 @@ class GpuHydro(HydroStage):
         return self.f0.vsig
 
     def stats(self) -> dict:
-        return {"ghosts": self.n_ghosts, "neighbour_rebuilds": self.rebuilds}
+        return {"ghosts": self.n_ghosts, "neighbour_rebuilds": self.rebuilds,
+                "wall_reflections": self.reflections.total(self.state.d.reduce)}
 
     # ------------------------------------------------------------------ restart
     def checkpoint(self):
         return ({"x_built": self.x_built.copy_to_host(), "h_built": self.h_built.copy_to_host()},
-                {"rebuilds": self.rebuilds})
+                {"rebuilds": self.rebuilds,
+                 "wall_reflections": self.reflections.total(self.state.d.reduce)})
 
     def restore(self, arrays: dict, attrs: dict) -> None:
         """The list as the continuous run had it (built from the saved build positions), then
@@ -429,6 +436,7 @@ class GpuHydro(HydroStage):
         self.rebuild(reorder=False, x=cuda.to_device(np.ascontiguousarray(arrays["x_built"])),
                      h=cuda.to_device(np.ascontiguousarray(arrays["h_built"])))
         self.rebuilds = int(attrs["rebuilds"])
+        self.reflections.set(int(attrs.get("wall_reflections", 0)))
         self.state.update()
 
 

@@ -36,7 +36,7 @@ import numba
 import numpy as np
 import tomli_w
 
-from ..boundaries import MIRROR_SIDES
+from ..boundaries import GhostMap
 from ..burn.lighting import lighting_times
 from ..errors import InstabilityError, MeshTangled
 from ..geometry import build_particles
@@ -182,14 +182,8 @@ class Simulation:
             self._unstable(bad[:20].tolist(), f"{bad.size} particle(s) with a non-finite or "
                            f"non-positive density or an energy below {ENERGY_FLOOR} kJ/g, e.g. "
                            f"rho = {p.rho[i]:.4g} g/cm3, e = {p.e[i]:.4g} kJ/g")
-        margin = float(p.h0.max())
-        lo_lim, hi_lim = [-np.inf, -np.inf], [np.inf, np.inf]
-        for axis, (lo, hi), (s_lo, s_hi) in ((0, dom.x, ("left", "right")),
-                                             (1, dom.y, ("bottom", "top"))):
-            if bnd.side(s_lo) in MIRROR_SIDES:
-                lo_lim[axis] = lo - margin
-            if bnd.side(s_hi) in MIRROR_SIDES:
-                hi_lim[axis] = hi + margin
+        lo0, lo1, hi0, hi1 = GhostMap(dom, bnd).mirror_limits(float(p.h0.max()))
+        lo_lim, hi_lim = [lo0, lo1], [hi0, hi1]
         if np.isfinite(lo_lim + hi_lim).any():
             out = st.escaped(lo_lim, hi_lim)
             if out.size:

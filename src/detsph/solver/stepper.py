@@ -35,7 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import eos, neighbors
-from ..boundaries import GhostMap
+from ..boundaries import GhostMap, reflect
 from ..burn import kinetics, programmed
 from ..hydro import classic, rz
 from ..jit import njit, prange
@@ -291,7 +291,8 @@ class ClassicHydro(HydroStage):
         predictor  y*      = y^n + dt/2 f(y^n)
         corrector  y^{n+1} = y^n + dt   f(y*)        (x^{n+1} = x^n + dt U*)
 
-    (second order, two rate evaluations a step)."""
+    (second order, two rate evaluations a step).  A particle the corrector carries across a
+    wall or symmetry plane is mirrored back (``boundaries.reflect``)."""
 
     rz = False
 
@@ -300,6 +301,8 @@ class ClassicHydro(HydroStage):
         problem, p = state.problem, state.p
         self._scheme()
         self.ghosts = GhostMap(problem.domain, problem.boundary)
+        self.walls = self.ghosts.mirror_limits()
+        self.reflections = 0  # particles put back across a mirror side (``reflect``)
         n = p.n
         self.f0, self.f1 = Rates(n), Rates(n)
         self.acc = np.zeros((n, classic.NACC))
@@ -453,6 +456,7 @@ class ClassicHydro(HydroStage):
         t0 = clock.now()
         advance(p.n, dt, x0, v0, r0, e0, p.v, f1.dv, f1.drho, f1.de, p.x, p.v, p.rho, p.e,
                 p.rho_ref, False)
+        self.reflections += reflect(p.n, p.x, p.v, *self.walls)
         clock.lap("integrate", t0)
         self.state.update()
         return 0.0
@@ -467,12 +471,14 @@ class ClassicHydro(HydroStage):
         return self.f0.vsig
 
     def stats(self) -> dict:
-        return {"ghosts": self.n_ghosts, "neighbour_rebuilds": self.rebuilds}
+        return {"ghosts": self.n_ghosts, "neighbour_rebuilds": self.rebuilds,
+                "wall_reflections": self.reflections}
 
     # ------------------------------------------------------------------ restart
     def checkpoint(self):
         return ({"x_built": self.x_built, "h_built": self.h_built},
-                {"rebuilds": self.rebuilds, "reorder_due": int(self.reorder_due)})
+                {"rebuilds": self.rebuilds, "reorder_due": int(self.reorder_due),
+                 "wall_reflections": self.reflections})
 
     def restore(self, arrays: dict, attrs: dict) -> None:
         """The ghost map and Verlet list exactly as the continuous run had them (built from
@@ -486,6 +492,7 @@ class ClassicHydro(HydroStage):
         p.x, p.h = x_now, h_now
         self.rebuilds = int(attrs["rebuilds"])
         self.reorder_due = bool(attrs.get("reorder_due", 0))
+        self.reflections = int(attrs.get("wall_reflections", 0))
         self.state.update()
         self._fill()
 

@@ -576,7 +576,9 @@ def p2_xstar(U: float, n: int, material: str = "lx17-ig1997", code: str = "sph",
     grid code on the strip (``code = "grid2d"``, symmetry planes across it) (same deck, same
     EOS and kinetics modules): x*, t* (``analysis.popplot``).  The front
     trajectory is sampled every 0.02 us, so the fastest transitions of the series (t* about
-    0.3 us) are resolved in both codes.  ``sets``: further deck overrides (``key=value``)."""
+    0.3 us) are resolved in both codes.  ``sets``: further deck overrides (``key=value``).
+    ``wall_reflections``: the SPH particles mirrored back across the strip's walls
+    (``boundaries.reflect``; the strip's 2D mode, docs/verification/p2_sph_vs_grid.md §11)."""
     st = al_screen_state(U)
     prob = load_deck("p2", [
         f"resolution.n={n}", f"materials.he.from='{material}'", "output.every='0.02 us'",
@@ -584,6 +586,7 @@ def p2_xstar(U: float, n: int, material: str = "lx17-ig1997", code: str = "sph",
         f"regions.0.velocity=['{U} km/s', '0 km/s']", "time.end='8 us'",
         *(["run.code='grid2d'", "boundary.bottom='symmetry'", "boundary.top='symmetry'"]
           if code == "grid2d" else []), *sets])
+    reflections = 0
     if code == "grid":
         res = run_deck(prob)
         snaps = [pr.to_snapshot() for pr in res.profiles]
@@ -594,9 +597,11 @@ def p2_xstar(U: float, n: int, material: str = "lx17-ig1997", code: str = "sph",
                                        stop_when=steady_stop(d_cj, prob.domain.dx))
             snaps = list(read_run(d).snapshots)
         energy = res.energy_error
+        reflections = int(res.manifest.get("wall_reflections", 0))
     t, x = front_trajectory(snaps, prob.domain.dx)
     rd = run_distance(t, x, P2_INTERFACE, d_cj)
-    return {"xstar": rd.xstar, "tstar": rd.tstar, "energy": energy}
+    return {"xstar": rd.xstar, "tstar": rd.tstar, "energy": energy,
+            "wall_reflections": reflections}
 
 
 #: the folder of a verify report in which its problem-2 runs are kept (``p2_run``)
@@ -934,6 +939,11 @@ def _p2_block(lv, check, measure, runs: dict) -> None:
                         check(group, f"{code} run at U = {U:g} km/s, n = {n}", float("nan"),
                               f"completes ({r['unstable']})", False, "-", "-")
                     xs[code][n] = r.get("xstar", float("nan"))
+                    if r.get("wall_reflections"):
+                        measure(group, f"SPH particles mirrored back at the walls, U = {U:g} "
+                                f"km/s, n = {n}", float(r["wall_reflections"]),
+                                "the strip's 2D mode (docs/verification/p2_sph_vs_grid.md "
+                                "§11)", "-", "-")
             n0 = lv["p2_n"]
             ratio = xs["sph"][n0] / xs["grid"][n0]
             check(group, f"x* SPH / x* grid at U = {U:g} km/s, n = {n0}", ratio,
