@@ -15,10 +15,11 @@ Each side of the domain is one of
   is the hoop terms' treatment next to it (``hydro.rz``, docs/method.md §9).
 
 A particle that the corrector carries across a mirror side (a jet against a wall, a lattice
-mode near one) is put back by ``reflect``: its position is mirrored into the domain and its
-normal velocity reversed, the elastic bounce the ghosts stand for.  Without it the particle's
-own ghost, now inside, would push it further out.  The count is kept in the run's manifest
-(``wall_reflections``); an ordinary run has none.
+mode near one) is put back by ``reflect`` [rec]: its position is mirrored into the domain and
+its normal velocity reversed, the elastic bounce the ghosts stand for.  Without it the
+particle's own ghost, now inside, would push it further out.  The count is kept in the run's
+manifest (``wall_reflections``); the measured counts (none or one in problems 3-6, hundreds to
+thousands in problem 2's strip at n = 6000) are in docs/method.md §2.7.
 
 A ghost is a map (src, sign, offset): x_g = sign * x_src + offset (per component) and
 v_g = sign * v_src.  Ghosts are generated in two passes (x sides, then y sides from the real

@@ -302,7 +302,7 @@ class ClassicHydro(HydroStage):
         self._scheme()
         self.ghosts = GhostMap(problem.domain, problem.boundary)
         self.walls = self.ghosts.mirror_limits()
-        self.reflections = 0  # particles put back across a mirror side (``reflect``)
+        self.reflections = 0  # reflections across the mirror sides so far (``reflect``)
         n = p.n
         self.f0, self.f1 = Rates(n), Rates(n)
         self.acc = np.zeros((n, classic.NACC))
