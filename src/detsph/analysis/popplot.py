@@ -1,8 +1,18 @@
 """Shock-to-detonation transition of problem 2: front trajectory, run distance x*, Pop plot.
 
 The front is the leading edge of the shock in the explosive: the largest x where the
-column-averaged pressure of the HE particles exceeds ``p_front`` (1 GPa by default, far below
-any input pressure of the series and far above the preheating ahead of the shock).
+column-averaged pressure of the HE particles crosses ``p_front`` (1 GPa by default, far below
+any input pressure of the series and far above the preheating ahead of the shock), linearly
+interpolated between bin centres (``profiles.leading_crossing``), so it moves continuously and
+not in steps of dx.  ``FrontRecorder`` reads it after every step of a run (a ``monitor`` of
+``Simulation.run``, or ``sample`` on the 1D grid code), so the trajectory does not depend on
+an output interval.  Local front speeds are linear fits over a fixed time span (``SPEED_SPAN``
+either side, at least two samples either side), and a detonation is a front that stays fast
+for ``PERSIST_SPAN`` (at least three samples): both are times, not sample counts, so a
+trajectory sampled at every step and one sampled every 0.02 us measure the same thing.  Why
+this matters: the 1D grid code's MK-R x* at U = 1.35 km/s, n = 1500 was 1.555, 1.655 and
+1.605 mm from fronts read every 0.02, 0.01 and 0.005 us (snapped to bins, speeds over five
+samples) of one run (docs/verification/p2_sph_vs_grid.md §12-13).
 
 Run distance (the standard definition, as in Gibbs & Popolato's wedge-test Pop plots): the
 point where the extrapolated initial-shock trajectory meets the detonation trajectory.  The
@@ -30,33 +40,102 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .profiles import column_profile
+from .profiles import column_profile, leading_crossing
+
+#: pressure (GPa) whose leading crossing is the front
+P_FRONT = 1.0
+#: half-width (us) of the time span over which a local front speed is fitted
+SPEED_SPAN = 0.04
+#: time (us) a front must stay above 0.95 D_CJ to count as a detonation
+PERSIST_SPAN = 0.04
 
 
-def front_trajectory(run, dx: float, material: int | None = None, p_front: float = 1.0):
+def front_position(x: np.ndarray, p: np.ndarray, dx: float, p_front: float = P_FRONT) -> float:
+    """The leading ``p_front`` crossing (mm) of the column profile of (x, p) in bins of dx,
+    interpolated between bin centres; NaN where no bin reaches ``p_front``."""
+    xc, pc = column_profile(x, p, dx)
+    return leading_crossing(xc, pc, p_front)
+
+
+def front_trajectory(run, dx: float, material: int | None = None, p_front: float = P_FRONT):
     """(t, x) of the shock front in the explosive over a run's snapshots (only snapshots in
     which the front exists)."""
-    ts, xs = [], []
+    rec = FrontRecorder(dx, material, p_front)
     for s in run:
-        mat = s.material
-        he = mat == (material if material is not None else mat.max())
+        rec.add(s.t, s.x[:, 0], s.p, s.material)
+    return rec.trajectory()
+
+
+class FrontRecorder:
+    """The front in the explosive (``front_position``) read after every step of a run.
+
+    As a ``monitor`` of ``Simulation.run`` it reads the SPH particles after each step;
+    ``sample(grid)`` reads a ``reference.lagrange1d.Lagrange1D``'s cells.  ``material``: the
+    explosive's material index (default: the highest index present)."""
+
+    def __init__(self, dx: float, material: int | None = None, p_front: float = P_FRONT):
+        self.dx, self.material, self.p_front = dx, material, p_front
+        self.t: list[float] = []
+        self.x: list[float] = []
+
+    def add(self, t: float, x: np.ndarray, p: np.ndarray, mat: np.ndarray) -> None:
+        he = mat == (self.material if self.material is not None else mat.max())
         if not np.any(he):
-            continue
-        x, p = column_profile(s.x[he, 0], s.p[he], dx)
-        above = np.nonzero(p >= p_front)[0]
-        if above.size:
-            ts.append(s.t)
-            xs.append(float(x[above[-1]]))
-    return np.array(ts), np.array(xs)
+            return
+        xf = front_position(x[he], p[he], self.dx, self.p_front)
+        if np.isfinite(xf):
+            self.t.append(float(t))
+            self.x.append(xf)
+
+    def __call__(self, sim) -> None:
+        p = sim.particles
+        self.add(sim.t, p.x[:, 0], p.p, p.material)
+
+    def sample(self, grid) -> None:
+        """Read the 1D grid code's cells (centres between the nodes)."""
+        self.add(grid.t, 0.5 * (grid.xn[1:] + grid.xn[:-1]), grid.p, grid.mat)
+
+    @property
+    def last(self) -> float:
+        return self.x[-1] if self.x else float("nan")
+
+    def trajectory(self) -> tuple[np.ndarray, np.ndarray]:
+        return np.array(self.t), np.array(self.x)
 
 
-def local_speed(t: np.ndarray, x: np.ndarray, half: int = 2) -> np.ndarray:
-    """Front speed from linear fits over 2 half + 1 neighbouring points."""
+def _windows(t: np.ndarray, span: float, lo_min: int, hi_min: int):
+    """Index ranges [lo, hi) of the samples within ``span`` us after (and, with lo_min > 0,
+    before) each sample, widened to at least lo_min samples before and hi_min - 1 after."""
+    i = np.arange(t.size)
+    tol = 1e-9 * max(span, 1e-12)
+    hi = np.maximum(np.searchsorted(t, t + span + tol, "right"), i + hi_min)
+    lo = np.minimum(np.searchsorted(t, t - span - tol, "left"), i - lo_min) if lo_min else i
+    return np.maximum(lo, 0), hi
+
+
+def local_speed(t: np.ndarray, x: np.ndarray, span: float = SPEED_SPAN) -> np.ndarray:
+    """Front speed at each sample: the slope of a linear fit over the samples within ``span``
+    us either side (at least two either side); NaN where fewer than three samples fit."""
+    t = np.asarray(t, float)
+    x = np.asarray(x, float)
+    if t.size == 0:
+        return np.full(0, np.nan)
+    lo, hi = _windows(t, span, 2, 3)
+    hi = np.minimum(hi, t.size)
+    tc = t - t[0]
+
+    def csum(a):
+        return np.concatenate([[0.0], np.cumsum(a)])
+
+    st, sx, stt, stx = csum(tc), csum(x), csum(tc * tc), csum(tc * x)
+    k = (hi - lo).astype(float)
+    mt = (st[hi] - st[lo]) / np.maximum(k, 1)
+    mx = (sx[hi] - sx[lo]) / np.maximum(k, 1)
+    vtt = (stt[hi] - stt[lo]) - k * mt * mt
+    vtx = (stx[hi] - stx[lo]) - k * mt * mx
     v = np.full(t.size, np.nan)
-    for i in range(t.size):
-        a, b = max(0, i - half), min(t.size, i + half + 1)
-        if b - a >= 3:
-            v[i] = np.polyfit(t[a:b], x[a:b], 1)[0]
+    ok = (k >= 3) & (vtt > 0)
+    v[ok] = vtx[ok] / vtt[ok]
     return v
 
 
@@ -70,12 +149,11 @@ class RunDistance:
     d_final: float          # front speed at the end (km/s)
 
 
-PERSIST = 3  # consecutive fast samples that mark the detonation
 DET_WINDOW = 1.0  # us after the onset of detonation over which its line is fitted
 
 
 def run_distance(t, x, x_interface: float, d_cj: float, early: float = 0.4,
-                 window: float = DET_WINDOW) -> RunDistance:
+                 window: float = DET_WINDOW, persist: float = PERSIST_SPAN) -> RunDistance:
     """x* and t* from a front trajectory (see the module docstring)."""
     nan = float("nan")
     if t.size < 6:
@@ -83,13 +161,15 @@ def run_distance(t, x, x_interface: float, d_cj: float, early: float = 0.4,
     t0 = t[0]
     tt, xx = t - t0, x - x_interface
     v = local_speed(tt, xx)
-    # a detonating front stays fast: the first of PERSIST fast points in a row (a single
-    # fast sample, such as the shock's entry into the HE, is not a detonation)
+    # a detonating front stays fast: the first sample from which the front runs above
+    # 0.95 D_CJ for PERSIST_SPAN (and at least three samples; a single fast sample, such as
+    # the shock's entry into the HE, is not a detonation)
     above = v > 0.95 * d_cj
-    run = np.ones(t.size, bool)
-    for k in range(PERSIST):
-        run[: t.size - k] &= above[k:]
-        run[t.size - k:] = False
+    _, hi = _windows(tt, persist, 0, 3)
+    slow = np.concatenate([[0], np.cumsum(~above)])
+    inside = hi <= t.size
+    run = np.zeros(t.size, bool)
+    run[inside] = (slow[hi[inside]] - slow[np.nonzero(inside)[0]]) == 0
     fast = np.nonzero(run)[0]
     if fast.size:
         early = min(early, 0.5 * (tt[fast[0]] - tt[0]))

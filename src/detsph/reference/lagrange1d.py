@@ -459,6 +459,22 @@ class Lagrange1D:
         """Advance to t_target exactly (one Numba call); returns the steps taken."""
         if t_target <= self.t:
             return 0
+        steps = self._run_steps(t_target, max_steps)
+        if self.t < t_target - 1e-12 * max(t_target, 1.0):
+            raise RuntimeError(f"stopped at t = {self.t:.6g} us after {steps} steps (max_steps "
+                               f"= {max_steps}, or the time step collapsed)")
+        return steps
+
+    def step(self, t_end: float | None = None) -> float:
+        """One time step of the grid's own size, not past ``t_end`` (default: the deck's end
+        time); returns the new time.  What ``analysis.popplot.FrontRecorder`` reads the front
+        after, as it does after every SPH step."""
+        t_end = self.problem.time.end if t_end is None else float(t_end)
+        if t_end > self.t and self._run_steps(t_end, 1) == 0:
+            raise RuntimeError(f"no step taken at t = {self.t:.6g} us (the time step collapsed)")
+        return self.t
+
+    def _run_steps(self, t_target: float, max_steps: int) -> int:
         tb = self.tables
         t, steps, released = _advance(
             self.t, float(t_target), max_steps, self.xn, self.un, self.m, self.mn, self.rho,
@@ -474,9 +490,6 @@ class Lagrange1D:
             i = int(np.argmax(bad)) if np.any(bad) else int(np.argmax(np.diff(self.xn) <= 0))
             raise FloatingPointError(f"t = {self.t:.6g} us: cell {i} has rho = {self.rho[i]:.4g}, "
                                      f"e = {self.e[i]:.4g} (tangled or non-finite)")
-        if self.t < t_target - 1e-12 * max(t_target, 1.0):
-            raise RuntimeError(f"stopped at t = {self.t:.6g} us after {steps} steps (max_steps "
-                               f"= {max_steps}, or the time step collapsed)")
         return steps
 
     def run(self) -> Lagrange1DResult:

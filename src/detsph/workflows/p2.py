@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analysis.popplot import front_trajectory, power_fit, run_distance
+from ..analysis.popplot import FrontRecorder, front_trajectory, power_fit, run_distance
 from ..analysis.profiles import column_profile
 from ..deck import load_deck, split_options
 from ..errors import DeckError
@@ -114,35 +114,48 @@ def run_p2(sets: list[str], d: str, d_cj: float, progress: bool = False) -> dict
     prob = load_deck("p2", sets)
     man = finished_run(d, prob)
     if man is None:
-        res = Simulation(prob).run(d, progress=progress, overwrite=True,
+        rec = FrontRecorder(prob.domain.dx)
+        res = Simulation(prob).run(d, progress=progress, overwrite=True, monitor=rec,
                                    stop_when=steady_stop(d_cj, prob.domain.dx))
+        write_front(Path(d), *rec.trajectory())
         man = res.manifest
     return man
 
 
-#: output interval of a grid-code Pop-plot point (us): the front trajectory's sampling
-GRID_EVERY = 0.02
+#: the front trajectory of a Pop-plot run, read after every step (``FrontRecorder``)
+FRONT_CSV = "front.csv"
+
+
+def write_front(d: Path, t: np.ndarray, x: np.ndarray) -> None:
+    """Write a run's front trajectory (t in us, x in mm) to ``d/front.csv``."""
+    np.savetxt(d / FRONT_CSV, np.column_stack([t, x]), delimiter=",", header="t_us,x_mm",
+               comments="", fmt="%.10g")
+
+
+def read_front(d: Path, run, dx: float) -> tuple[np.ndarray, np.ndarray]:
+    """A run's front trajectory: ``front.csv`` (every step) where the run wrote one, else
+    the fronts of its snapshots (a run kept from before the file existed)."""
+    f = Path(d) / FRONT_CSV
+    if f.exists():
+        a = np.loadtxt(f, delimiter=",", skiprows=1, ndmin=2)
+        return a[:, 0], a[:, 1]
+    return front_trajectory(run, dx)
 
 
 def xstar_grid(sets: list[str], d_cj: float) -> dict:
     """One Pop-plot point in the 1D grid code (``reference.lagrange1d``, one cell per deck
     dx; a task of ``workflows.executor``): the p2 deck with ``sets`` (``p2_sets``) run until
-    the front is 2 mm from the sample's end or ``time.end``; x* by the same construction as
-    the SPH points.  Returns {"xstar_mm", "tstar_us", "d_final_kms", "cells"}."""
-    prob = load_deck("p2", [*sets, f"output.every='{GRID_EVERY} us'"])
+    the front is 2 mm from the sample's end or ``time.end``, the front read after every step
+    (``FrontRecorder``); x* by the same construction as the SPH points.  Returns
+    {"xstar_mm", "tstar_us", "d_final_kms", "cells"}."""
+    prob = load_deck("p2", sets)
     g = Lagrange1D(prob)
     end = prob.domain.x[1] - 2.0
-    snaps = []
-    for t in prob.output.times:
-        if t <= 1e-12:
-            continue
-        g.advance_to(t)
-        snaps.append(g.profile().to_snapshot())
-        _, x = front_trajectory(snaps[-1:], prob.domain.dx)
-        if x.size and x[-1] > end:
-            break
-    t, x = front_trajectory(snaps, prob.domain.dx)
-    rd = run_distance(t, x, P2_INTERFACE, d_cj)
+    rec = FrontRecorder(prob.domain.dx)
+    while g.t < prob.time.end and not rec.last > end:
+        g.step()
+        rec.sample(g)
+    rd = run_distance(*rec.trajectory(), P2_INTERFACE, d_cj)
     return {"xstar_mm": rd.xstar, "tstar_us": rd.tstar, "d_final_kms": rd.d_final,
             "cells": g.n}
 
@@ -177,7 +190,7 @@ def study_p2(out: Path, overrides: list[str] | None = None, progress: bool = Tru
         prob = load_deck("p2", p2_sets(U, material, deck_sets))
         d = out / f"{label}_U{U:g}"
         run = read_run(d)
-        t, x = front_trajectory(run, prob.domain.dx)
+        t, x = read_front(d, run, prob.domain.dx)
         rd = run_distance(t, x, P2_INTERFACE, spec["d_cj"])
         rows.append({"kinetics": label, "U_kms": U, "P_GPa": input_pressure(U, material),
                      "P_measured_GPa": _input_pressure(run, prob.domain.dx, P2_INTERFACE),

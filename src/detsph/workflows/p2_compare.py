@@ -28,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analysis.popplot import front_trajectory, run_distance
+from ..analysis.popplot import FrontRecorder, run_distance
 from ..analysis.tracers import COLUMNS, Tracers, columns
 from ..deck import load_deck, split_options
 from ..materials import get as get_material
@@ -41,7 +41,7 @@ from .p2 import P2_INTERFACE, al_screen_state
 OPTIONS = ("velocities", "depths", "profile_time", "kinetics", "end")
 DEFAULTS = {"velocities": (0.85, 1.0), "depths": (0.5, 1.0, 2.0, 4.0), "profile_time": 0.3,
             "kinetics": "lx17-ig1997", "end": 2.5}
-#: sampling interval of the fronts and profiles (us); the SPH tracers are sampled at every
+#: sampling interval of the profiles (us); the SPH tracers and front are read at every
 #: step, the grid's every ``GRID_EVERY`` us (about two of its steps at n = 3000)
 EVERY = 0.01
 GRID_EVERY = 0.002
@@ -65,27 +65,31 @@ def run_pair(sets: list[str], points, profile_time: float, d_cj: float) -> dict:
     # grid: the tracers every GRID_EVERY, the fronts at the output times (EVERY)
     g = Lagrange1D(prob)
     tg = Tracers.in_grid(g, points)
+    fg = FrontRecorder(dx)
     snaps = []
     for t in times:
         while g.t < t - 1e-12:
             g.advance_to(min(t, g.t + GRID_EVERY))
             tg.sample_grid(g)
+            fg.sample(g)
         snaps.append(g.profile().to_snapshot())
-    out["grid"] = _summary(tg, snaps, dx, profile_time, d_cj)
+    out["grid"] = _summary(tg, fg, snaps, profile_time, d_cj)
     # SPH: in memory, tracers and fronts at every output time
     sim = Simulation(prob)
     ts = Tracers.in_particles(sim.particles, points, sim.tables)
     ssnaps = []
+    fs = FrontRecorder(dx)
 
-    def monitor(s):  # after every step: the tracers; the fronts at the output times
+    def monitor(s):  # after every step: the tracers and the front; profiles at the outputs
         ts.sample_sph(s)
+        fs(s)
         if len(ssnaps) < len(times) and s.t >= times[len(ssnaps)] - 1e-9:
             p = s.particles
             ssnaps.append(_Snap(s.t, p.x.copy(), p.p.copy(), p.rho.copy(), p.W.copy(),
                                 p.material.copy()))
 
     sim.run(None, progress=False, monitor=monitor)
-    out["sph"] = _summary(ts, ssnaps, dx, profile_time, d_cj)
+    out["sph"] = _summary(ts, fs, ssnaps, profile_time, d_cj)
     return out
 
 
@@ -96,8 +100,9 @@ class _Snap:
         self.t, self.x, self.p, self.rho, self.W, self.material = t, x, p, rho, W, material
 
 
-def _summary(tr: Tracers, snaps, dx: float, profile_time: float, d_cj: float) -> dict:
-    t, x = front_trajectory(snaps, dx)
+def _summary(tr: Tracers, front: FrontRecorder, snaps, profile_time: float,
+             d_cj: float) -> dict:
+    t, x = front.trajectory()
     rd = run_distance(t, x, P2_INTERFACE, d_cj)
     s = min(snaps, key=lambda q: abs(q.t - profile_time))
     o = np.argsort(s.x[:, 0])

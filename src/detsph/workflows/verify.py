@@ -16,7 +16,6 @@ import csv
 import functools
 import json
 import os
-import tempfile
 import time
 from pathlib import Path
 
@@ -25,15 +24,14 @@ import numpy as np
 from .. import materials
 from ..analysis import column_profile, l1_error, leading_crossing
 from ..analysis.p1 import P1_CJ, measure, profiles
-from ..analysis.popplot import front_trajectory, run_distance
+from ..analysis.popplot import FrontRecorder, run_distance
 from ..deck import load_deck, problem_from_dict
 from ..errors import InstabilityError
 from ..geometry import build_particles
-from ..io import read_run
 from ..particles import Particles
 from ..plots import verification_figure
 from ..reference.hugoniot import cj_state, eos_functions, shock_state
-from ..reference.lagrange1d import run_deck
+from ..reference.lagrange1d import Lagrange1D, run_deck
 from ..reference.noh import noh_exact, noh_post_shock_density, noh_shock_radius
 from ..reference.riemann import sod_exact
 from ..reference.sedov import sedov_exact, sedov_shock_radius
@@ -574,11 +572,13 @@ def p2_xstar(U: float, n: int, material: str = "lx17-ig1997", code: str = "sph",
              d_cj: float = 7.58, sets: tuple[str, ...] = ()) -> dict:
     """Run distance of problem 2 for screen velocity U with SPH, the 1D grid code or the 2D
     grid code on the strip (``code = "grid2d"``, symmetry planes across it) (same deck, same
-    EOS and kinetics modules): x*, t* (``analysis.popplot``).  The front
-    trajectory is sampled every 0.02 us, so the fastest transitions of the series (t* about
-    0.3 us) are resolved in both codes.  ``sets``: further deck overrides (``key=value``).
-    ``wall_reflections``: the SPH particles mirrored back across the strip's walls
-    (``boundaries.reflect``; the strip's 2D mode, docs/verification/p2_sph_vs_grid.md §11)."""
+    EOS and kinetics modules): x*, t* (``analysis.popplot``).  The front is read after every
+    step of each code (``FrontRecorder``), so x* does not depend on an output interval; SPH
+    stops once the detonation is steady (``steady_stop``, asked every 0.02 us), the grid code
+    once its front is 2 mm from the strip's end.  ``sets``: further deck overrides
+    (``key=value``).  ``wall_reflections``: the SPH particles mirrored back across the
+    strip's walls (``boundaries.reflect``; the strip's 2D mode,
+    docs/verification/p2_sph_vs_grid.md §11).  ``samples``: the front readings."""
     st = al_screen_state(U)
     prob = load_deck("p2", [
         f"resolution.n={n}", f"materials.he.from='{material}'", "output.every='0.02 us'",
@@ -586,22 +586,24 @@ def p2_xstar(U: float, n: int, material: str = "lx17-ig1997", code: str = "sph",
         f"regions.0.velocity=['{U} km/s', '0 km/s']", "time.end='8 us'",
         *(["run.code='grid2d'", "boundary.bottom='symmetry'", "boundary.top='symmetry'"]
           if code == "grid2d" else []), *sets])
+    rec = FrontRecorder(prob.domain.dx)
     reflections = 0
     if code == "grid":
-        res = run_deck(prob)
-        snaps = [pr.to_snapshot() for pr in res.profiles]
-        energy = res.energy_error
+        g = Lagrange1D(prob)
+        end = prob.domain.x[1] - 2.0
+        while g.t < prob.time.end and not rec.last > end:
+            g.step()
+            rec.sample(g)
+        energy = g.energy_error()
     else:
-        with tempfile.TemporaryDirectory() as d:  # stops once the detonation is steady,
-            res = Simulation(prob).run(d, progress=False,  # as `detsph study p2` does
-                                       stop_when=steady_stop(d_cj, prob.domain.dx))
-            snaps = list(read_run(d).snapshots)
+        res = Simulation(prob).run(None, progress=False, monitor=rec,
+                                   stop_when=steady_stop(d_cj, prob.domain.dx))
         energy = res.energy_error
         reflections = int(res.manifest.get("wall_reflections", 0))
-    t, x = front_trajectory(snaps, prob.domain.dx)
+    t, x = rec.trajectory()
     rd = run_distance(t, x, P2_INTERFACE, d_cj)
     return {"xstar": rd.xstar, "tstar": rd.tstar, "energy": energy,
-            "wall_reflections": reflections}
+            "wall_reflections": reflections, "samples": int(t.size)}
 
 
 #: the folder of a verify report in which its problem-2 runs are kept (``p2_run``)
