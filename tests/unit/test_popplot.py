@@ -68,3 +68,56 @@ def test_power_fit_recovers_the_pop_plot():
     x = 10 ** ((a - np.log10(p)) / b)
     fa, fb = power_fit(p, x)
     assert abs(fa - a) < 1e-12 and abs(fb - b) < 1e-12
+
+
+def _bent_front(t, d=7.58, u=4.2, ts=0.35, w=0.05):
+    """A front at u bending into d over about w around ts (a hyperbola between the two
+    asymptotes x - 15 = u t and x - 15 = u ts + d (t - ts))."""
+    return 15.0 + u * t + (d - u) * 0.5 * ((t - ts) + np.sqrt((t - ts) ** 2 + w * w)) \
+        - (d - u) * 0.5 * (-ts + np.sqrt(ts * ts + w * w))
+
+
+def test_x_star_does_not_depend_on_the_sampling():
+    """One fast transition (t* = 0.35 us, as at U = 1.35 km/s in problem 2) read at every step
+    of a run (0.0007 us, slightly uneven like an SPH step) and every 0.005, 0.01 and 0.02 us:
+    the speeds are fitted over a fixed time (SPEED_SPAN) and the detonation must persist for a
+    fixed time (PERSIST_SPAN), so the four samplings give x* within 1 % of each other and of
+    the asymptotes' intersection (measured: 1.4884-1.4889 mm against 1.4640 mm; the 1.7 % is
+    the bend's own width, w = 0.05 us, which the two-line construction straddles)."""
+    rng = np.random.default_rng(3)
+    t_step = np.cumsum(np.full(2400, 0.0007) * (1 + 0.2 * rng.random(2400)))
+    d, u, ts = 7.58, 4.2, 0.35
+    got = []
+    for t in (t_step, np.arange(0.0, 1.6, 0.005), np.arange(0.0, 1.6, 0.01),
+              np.arange(0.0, 1.6, 0.02)):
+        t = t[t < 1.6]
+        got.append(run_distance(t, _bent_front(t), 15.0, d).xstar)
+    exact = u * ts - (d - u) * 0.5 * (-ts + np.sqrt(ts * ts + 0.05 ** 2))
+    assert max(got) / min(got) - 1 < 0.01, got
+    assert all(abs(g / exact - 1) < 0.02 for g in got), (got, exact)
+
+
+def test_local_speed_fits_over_a_fixed_time():
+    """On x = 3 t^2 the slope of a centred fit over +-SPEED_SPAN is 6 t exactly (a parabola's
+    chord slope is its mid-point derivative), whatever the spacing; at coarse spacing the
+    fit widens to two samples either side (the old five-point fit)."""
+    from detsph.analysis.popplot import SPEED_SPAN, local_speed
+
+    for dt in (0.001, 0.005, 0.02):
+        t = np.arange(0.0, 1.0, dt)
+        v = local_speed(t, 3 * t * t)
+        inner = (t > SPEED_SPAN + dt) & (t < t[-1] - SPEED_SPAN - dt)
+        assert np.allclose(v[inner], 6 * t[inner], atol=1e-9)
+    t = np.arange(0.0, 2.0, 0.1)  # five-point fits
+    v = local_speed(t, 3 * t * t)
+    assert np.allclose(v[2:-2], 6 * t[2:-2], atol=1e-9)
+
+
+def test_front_position_is_interpolated_between_bins():
+    """A linear pressure ramp p = 10 (20 - x) over a lattice of dx = 0.1 mm: the 1 GPa crossing
+    is at 19.9 mm exactly, not at a bin centre."""
+    from detsph.analysis.popplot import front_position
+
+    x = np.repeat(np.arange(15.05, 25.0, 0.1), 4)
+    p = np.clip(10.0 * (20.0 - x), 0.0, None)
+    assert abs(front_position(x, p, 0.1) - 19.9) < 1e-9

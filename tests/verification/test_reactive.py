@@ -153,6 +153,36 @@ def test_run_distance_sph_converges_onto_the_grid_code():
     assert abs(gap[1500]) < 0.5 * abs(gap[600]) and abs(gap[1500]) < 0.05, gap
 
 
+def test_grid_code_x_star_does_not_depend_on_the_front_sampling():
+    """Problem 2 in the 1D grid code, MK-R TATB at U = 1.35 km/s, n = 1500 (t* about 0.3 us,
+    the series' fastest transition): x* from the front read after every step and from the
+    same trajectory read every 0.005 us agree within 1 % (measured 1.6428 and 1.6478 mm).
+    Read from 0.02, 0.01 and 0.005 us snapshots with the front snapped to bin centres, the
+    same run gave 1.555, 1.655 and 1.605 mm, 6 % apart (docs/verification/p2_sph_vs_grid.md
+    §12-13)."""
+    from detsph.analysis.popplot import FrontRecorder, run_distance
+    from detsph.reference.lagrange1d import Lagrange1D
+    from detsph.workflows.p2 import P2_INTERFACE, al_screen_state
+
+    U = 1.35
+    st = al_screen_state(U)
+    prob = detsph.load_deck("p2", [
+        "resolution.n=1500", "materials.he.from='tatb-mk'", "time.end='2.5 us'",
+        f"regions.0.density='{st['density']} g/cm3'", f"regions.0.energy='{st['energy']} kJ/g'",
+        f"regions.0.velocity=['{U} km/s', '0 km/s']"])
+    g = Lagrange1D(prob)
+    rec = FrontRecorder(prob.domain.dx)
+    while g.t < prob.time.end:
+        g.step()
+        rec.sample(g)
+    t, x = rec.trajectory()
+    assert np.all(np.diff(t) > 0) and t.size > 1000
+    every = run_distance(t, x, P2_INTERFACE, 7.58).xstar
+    idx = np.unique(np.searchsorted(t, np.arange(t[0], t[-1], 0.005)))
+    sub = run_distance(t[idx], x[idx], P2_INTERFACE, 7.58).xstar
+    assert 1.0 < every < 2.5 and abs(sub / every - 1) < 0.01, (every, sub)
+
+
 def test_corrected_gradient_puts_sph_on_the_grid_code():
     """Problem 2's deck (``[sph] gradient = "corrected"``, docs/method.md §2.8) at
     U = 0.85 km/s, I&G LX-17, n = 1500: SPH's run distance is the 1D grid code's within 3 %

@@ -7,8 +7,9 @@ tracers at fixed depths in the explosive (``analysis.tracers``).  Written to ``o
 - ``tracers.csv``: every tracer's history in both codes (SPH at every step, the grid every
   0.002 us) (p, rho, rho_r, W, the total rate and,
   for Lee-Tarver kinetics, the ignition, growth and completion terms apart);
-- ``fronts.csv``: the shock-front trajectory of both codes (``analysis.popplot``, sampled every
-  ``every`` us) and ``xstar.csv``: the run distance x* of both codes and their ratio;
+- ``fronts.csv``: the shock-front trajectory of both codes (``analysis.popplot.FrontRecorder``:
+  the SPH's after every step, the grid's every 0.002 us) and ``xstar.csv``: the run distance x*
+  of both codes and their ratio;
 - ``tracers_U<U>.png``: p, rho_r, F = 1 - W and the burned fraction each I&G term gave, against
   the time since the shock's arrival, per depth; ``profile_U<U>.png``: p, rho and F along x in
   both codes at a fixed time.
