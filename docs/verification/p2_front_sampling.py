@@ -20,9 +20,8 @@ import time
 import numpy as np
 
 from detsph import load_deck
-from detsph.analysis.popplot import FrontRecorder, run_distance
-from detsph.reference.lagrange1d import Lagrange1D
-from detsph.workflows.p2 import P2_INTERFACE, al_screen_state
+from detsph.analysis.popplot import run_distance
+from detsph.workflows.p2 import P2_INTERFACE, al_screen_state, grid_front
 
 D_CJ = 7.58
 EVERY = (0.005, 0.01, 0.02)
@@ -35,12 +34,7 @@ def trajectory(U: float, n: int, material: str) -> tuple[np.ndarray, np.ndarray]
         f"resolution.n={n}", f"materials.he.from='{material}'", "time.end='8 us'",
         f"regions.0.density='{st['density']} g/cm3'", f"regions.0.energy='{st['energy']} kJ/g'",
         f"regions.0.velocity=['{U} km/s', '0 km/s']"])
-    rec = FrontRecorder(prob.domain.dx)
-    g = Lagrange1D(prob)
-    while g.t < prob.time.end and not rec.last > prob.domain.x[1] - 2.0:
-        g.step()
-        rec.sample(g)
-    return rec.trajectory()
+    return grid_front(prob)[1].trajectory()
 
 
 def main() -> None:

@@ -149,15 +149,22 @@ def xstar_grid(sets: list[str], d_cj: float) -> dict:
     (``FrontRecorder``); x* by the same construction as the SPH points.  Returns
     {"xstar_mm", "tstar_us", "d_final_kms", "cells"}."""
     prob = load_deck("p2", sets)
+    g, rec = grid_front(prob)
+    rd = run_distance(*rec.trajectory(), P2_INTERFACE, d_cj)
+    return {"xstar_mm": rd.xstar, "tstar_us": rd.tstar, "d_final_kms": rd.d_final,
+            "cells": g.n}
+
+
+def grid_front(prob) -> tuple[Lagrange1D, FrontRecorder]:
+    """Run the p2 deck ``prob`` in the 1D grid code until its front is 2 mm from the strip's
+    end or ``time.end``, the front read after every step; the grid and its recorder."""
     g = Lagrange1D(prob)
     end = prob.domain.x[1] - 2.0
     rec = FrontRecorder(prob.domain.dx)
     while g.t < prob.time.end and not rec.last > end:
         g.step()
         rec.sample(g)
-    rd = run_distance(*rec.trajectory(), P2_INTERFACE, d_cj)
-    return {"xstar_mm": rd.xstar, "tstar_us": rd.tstar, "d_final_kms": rd.d_final,
-            "cells": g.n}
+    return g, rec
 
 
 def study_p2(out: Path, overrides: list[str] | None = None, progress: bool = True,

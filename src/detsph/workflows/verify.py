@@ -31,7 +31,7 @@ from ..geometry import build_particles
 from ..particles import Particles
 from ..plots import verification_figure
 from ..reference.hugoniot import cj_state, eos_functions, shock_state
-from ..reference.lagrange1d import Lagrange1D, run_deck
+from ..reference.lagrange1d import run_deck
 from ..reference.noh import noh_exact, noh_post_shock_density, noh_shock_radius
 from ..reference.riemann import sod_exact
 from ..reference.sedov import sedov_exact, sedov_shock_radius
@@ -39,7 +39,7 @@ from ..reference.taylor import diverging_profile
 from ..solver.simulation import Simulation
 from ..version import __version__
 from .executor import Executor, Task
-from .p2 import P2_INTERFACE, al_screen_state, steady_stop
+from .p2 import P2_INTERFACE, al_screen_state, grid_front, steady_stop
 from .reuse import code_stamp, same_code
 
 
@@ -586,16 +586,12 @@ def p2_xstar(U: float, n: int, material: str = "lx17-ig1997", code: str = "sph",
         f"regions.0.velocity=['{U} km/s', '0 km/s']", "time.end='8 us'",
         *(["run.code='grid2d'", "boundary.bottom='symmetry'", "boundary.top='symmetry'"]
           if code == "grid2d" else []), *sets])
-    rec = FrontRecorder(prob.domain.dx)
     reflections = 0
     if code == "grid":
-        g = Lagrange1D(prob)
-        end = prob.domain.x[1] - 2.0
-        while g.t < prob.time.end and not rec.last > end:
-            g.step()
-            rec.sample(g)
+        g, rec = grid_front(prob)
         energy = g.energy_error()
     else:
+        rec = FrontRecorder(prob.domain.dx)
         res = Simulation(prob).run(None, progress=False, monitor=rec,
                                    stop_when=steady_stop(d_cj, prob.domain.dx))
         energy = res.energy_error
