@@ -30,6 +30,9 @@ from detsph.workflows.verify import al_screen_state
 SELF_SCREEN = ("materials.screen.from='lx17-reactant'", "regions.0.density='1.905 g/cm3'",
                "regions.0.energy='0 kJ/g'")
 
+#: one row of particles across the strip, periodic in y in place of the two walls
+ONE_ROW = ("domain.rows=1", "boundary.bottom='periodic'", "boundary.top='periodic'")
+
 #: name -> (explosive's material set, deck overrides, label)
 VARIANTS = {
     "base": ("tatb-mk", (), "MK-R (tatb-mk), the deck (corrected gradient)"),
@@ -45,6 +48,11 @@ VARIANTS = {
     "h2.0": ("tatb-mk", ("sph.h_factor=2.0",), "MK-R, h = 2 dx"),
     "inert-h2.0": ("lx17-reactant", ("sph.h_factor=2.0",), "inert reactant, h = 2 dx"),
     "rows8": ("tatb-mk", ("domain.rows=8",), "MK-R, eight rows across the strip"),
+    # one row, periodic across: every particle's column of images moves with it, so no
+    # mode across the strip at the wall's scale is left (section 11's test of x* at 0.72 km/s)
+    "rows1": ("tatb-mk", ONE_ROW, "MK-R, one row, periodic across the strip"),
+    "ig-rows1": ("lx17-ig1997", ONE_ROW, "I&G, one row, periodic across the strip"),
+    "inert-rows1": ("lx17-reactant", ONE_ROW, "inert reactant, one row, periodic across"),
     # the screen made of the explosive too, at 1.86 km/s: the same 0.93 km/s and 8.3 GPa
     # behind the shocks as the Al screen at 0.72 km/s, and no density jump at the contact
     "self": ("lx17-reactant", (*SELF_SCREEN, "regions.0.velocity=['1.86 km/s', '0 km/s']"),
