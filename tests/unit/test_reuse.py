@@ -38,7 +38,7 @@ def _count_runs(monkeypatch):
         calls.append(1)
         return real(self, *a, **k)
 
-    monkeypatch.setattr(p2.Simulation, "run", counted)
+    monkeypatch.setattr(Simulation, "run", counted)
     return calls
 
 

@@ -149,3 +149,91 @@ def test_sigterm_writes_checkpoint_and_exits_nonzero(tmp_path):
     assert (out / "checkpoint.h5").is_file()
     man = detsph.read_run(out).manifest
     assert man["status"].startswith("interrupted")
+
+
+#: a Pop-plot point of problem 2 small enough for a test (``workflows.p2.run_p2``)
+P2_POINT = ["resolution.n=150", "materials.he.from='tatb-mk'", "time.end='0.6 us'",
+            "output.every='0.2 us'"]
+
+
+def _interrupted_p2(d, monkeypatch, after=20, monitor=True):
+    """Run the Pop-plot point into d and stop it by a signal after ``after`` steps, as a user's
+    Ctrl-C would (the run checkpoints and stops); ``monitor=False`` runs it without the
+    study's front recorder, so the checkpoint carries no record."""
+    from detsph.workflows import p2
+
+    calls = [0]
+    real = detsph.Simulation.advance
+
+    def stop_after(self, t_target):
+        calls[0] += 1
+        if calls[0] == after:
+            self._stop = signal.SIGTERM
+        return real(self, t_target)
+
+    with monkeypatch.context() as m:
+        m.setattr(detsph.Simulation, "advance", stop_after)
+        with pytest.raises(RunInterrupted):
+            if monitor:
+                p2.run_p2(P2_POINT, str(d), 7.58)
+            else:
+                detsph.Simulation(detsph.load_deck("p2", P2_POINT)).run(d, progress=False)
+
+
+@pytest.mark.parametrize("status", ["interrupted", "running"])
+def test_a_study_run_continues_from_its_checkpoint(tmp_path, monkeypatch, status):
+    """A Pop-plot run stopped mid-way (by a signal, or killed outright after a checkpoint, so
+    its manifest still says "running") continues from its checkpoint when the study runs
+    again, and its front record, read after every step, is the record of a run never
+    stopped, to the bit."""
+    from detsph.io import read_manifest, write_manifest
+    from detsph.workflows import p2
+
+    p2.run_p2(P2_POINT, str(tmp_path / "whole"), 7.58)
+    d = tmp_path / "split"
+    _interrupted_p2(d, monkeypatch)
+    man = read_manifest(d)
+    assert man["status"].startswith("interrupted")
+    if status == "running":  # what a SIGKILL leaves: the manifest of the run's start
+        write_manifest(d, {**man, "status": "running"})
+    again = p2.run_p2(P2_POINT, str(d), 7.58)
+    assert again["restarted_from_step"] == 20
+    whole = read_manifest(tmp_path / "whole")
+    assert whole["steps"] > 30
+    assert again["steps"] == whole["steps"]
+    assert (d / p2.FRONT_CSV).read_text() == (tmp_path / "whole" / p2.FRONT_CSV).read_text()
+    _same_runs(tmp_path / "whole", d)
+
+
+def test_a_checkpoint_without_the_study_record_starts_again(tmp_path, monkeypatch):
+    """A checkpoint written without the study's monitor (a plain run in the folder) cannot
+    give the front record from the start: the study runs the point again from t = 0."""
+    from detsph.workflows import p2
+
+    p2.run_p2(P2_POINT, str(tmp_path / "whole"), 7.58)
+    d = tmp_path / "plain"
+    _interrupted_p2(d, monkeypatch, monitor=False)
+    again = p2.run_p2(P2_POINT, str(d), 7.58)
+    assert "restarted_from_step" not in again
+    assert (d / p2.FRONT_CSV).read_text() == (tmp_path / "whole" / p2.FRONT_CSV).read_text()
+
+
+def test_the_2d_studies_front_record_travels_in_the_checkpoint():
+    """``FrontMonitor`` (problems 3-6) and ``FrontRecorder`` (problem 2) give back what they
+    hold through ``state`` and ``restore``."""
+    from detsph.analysis.popplot import FrontRecorder
+    from detsph.workflows.problems2d import FrontMonitor
+
+    mon = FrontMonitor(1)
+    mon.rows = [(0.1, 1.0, 2.0, 0.0), (0.2, 1.5, float("nan"), 0.25)]
+    other = FrontMonitor(1)
+    other.restore(mon.state())
+    np.testing.assert_array_equal(other.array(), mon.array())
+    rec = FrontRecorder(0.04)
+    rec.t, rec.x = [0.0, 0.01], [15.0, 15.05]
+    back = FrontRecorder(0.04)
+    back.restore(rec.state())
+    assert back.t == rec.t and back.x == rec.x
+    empty = FrontRecorder(0.04)
+    empty.restore(FrontRecorder(0.04).state())
+    assert empty.t == [] and empty.x == []

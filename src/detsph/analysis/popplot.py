@@ -102,6 +102,15 @@ class FrontRecorder:
     def trajectory(self) -> tuple[np.ndarray, np.ndarray]:
         return np.array(self.t), np.array(self.x)
 
+    def state(self) -> np.ndarray:
+        """The readings so far, rows (t, x): what a checkpoint carries (``Simulation.run``)."""
+        return np.column_stack([self.t, self.x]).reshape(-1, 2)
+
+    def restore(self, rows: np.ndarray) -> None:
+        """Continue from the readings of ``state`` (a restarted run)."""
+        rows = np.asarray(rows, float).reshape(-1, 2)
+        self.t, self.x = rows[:, 0].tolist(), rows[:, 1].tolist()
+
 
 def _windows(t: np.ndarray, span: float, lo_min: int, hi_min: int):
     """Index ranges [lo, hi) of the samples within ``span`` us after (and, with lo_min > 0,

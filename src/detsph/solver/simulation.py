@@ -65,6 +65,15 @@ DT_FLOOR = 1e-10
 ENERGY_FLOOR = -1.0
 
 
+#: the checkpoint dataset of a monitor's record (``Simulation.run``)
+MONITOR_RECORD = "monitor/record"
+
+
+class NotResumable(ValueError):
+    """A restart found a checkpoint it cannot continue: of another problem or particle count,
+    or without the record its monitor needs.  Raised before any step is taken."""
+
+
 class RunInterrupted(RuntimeError):
     """The run was stopped by a signal after writing a checkpoint."""
 
@@ -236,7 +245,7 @@ class Simulation:
         """Continue from a checkpoint of the same problem (state, counters, neighbour list)."""
         p, st = self.particles, self.stepper
         if attrs["particles"] != p.n or attrs["problem"] != self.problem.name:
-            raise ValueError(f"the checkpoint is of problem '{attrs['problem']}' with "
+            raise NotResumable(f"the checkpoint is of problem '{attrs['problem']}' with "
                              f"{attrs['particles']} particles, not '{self.problem.name}' with "
                              f"{p.n}: was the deck changed?")
         for k in CHECKPOINT_FIELDS:
@@ -258,6 +267,9 @@ class Simulation:
         ``stop_when(sim) -> bool``, asked at every output time, ends the run early (status
         "stopped early") once it has seen what it needs; ``monitor(sim)``, called after every
         step, records what a study needs between outputs (front positions, burned mass).
+        A monitor with ``state() -> array`` and ``restore(array)`` is carried by every
+        checkpoint (``MONITOR_RECORD``), so a restarted run's monitor holds its record from
+        the run's start; a restart whose checkpoint lacks it raises ``NotResumable``.
         ``progress``: True reports on stderr (``solver.progress``: a bar on a terminal, plain
         lines in a file or pipe), False is silent, a callable makes the reporter from
         ``t_end, t0, step0, particles, wall_before`` (e.g.
@@ -280,7 +292,12 @@ class Simulation:
             if out is None:
                 raise ValueError("restart needs the run directory")
             arrays, attrs = read_checkpoint(out)
+            if _carried(monitor) and MONITOR_RECORD not in arrays:
+                raise NotResumable(f"{out}: the checkpoint holds no record of the run's "
+                                   "monitor (written before the monitor was carried)")
             self.restore(arrays, attrs)
+            if _carried(monitor):
+                monitor.restore(arrays[MONITOR_RECORD])
             self.wall_before = float(attrs.get("wall_s", 0.0))
             writer = SnapshotWriter.resume(out, self.material_names, self.n_snapshots)
             man["restarted_from_step"] = self.step_count
@@ -319,7 +336,7 @@ class Simulation:
                             self._snapshot(writer)
                         if out is not None and (now - last_ckpt >= checkpoint_every
                                                 or self._stop is not None):
-                            self._checkpoint_with_wall(out, now - start)
+                            self._checkpoint_with_wall(out, now - start, monitor)
                             last_ckpt = now
                         clock.lap("output", t0)
                         if self._stop is not None:
@@ -328,7 +345,7 @@ class Simulation:
                         status = "stopped early"
                         break
             if out is not None:
-                self._checkpoint_with_wall(out, wallclock.perf_counter() - start)
+                self._checkpoint_with_wall(out, wallclock.perf_counter() - start, monitor)
         except RunInterrupted as exc:
             status = f"interrupted: {exc}"
             raise
@@ -364,9 +381,11 @@ class Simulation:
                          particles=self.particles.n, energy_error=self.energy_error(),
                          updates_per_s=ups, out_dir=out, manifest=man)
 
-    def _checkpoint_with_wall(self, out: Path, wall: float) -> None:
+    def _checkpoint_with_wall(self, out: Path, wall: float, monitor=None) -> None:
         arrays, attrs = self.checkpoint_state()
         attrs["wall_s"] = self.wall_before + wall
+        if _carried(monitor):
+            arrays[MONITOR_RECORD] = np.asarray(monitor.state(), float)
         write_checkpoint(out, arrays, attrs)
 
     @contextlib.contextmanager
@@ -395,3 +414,8 @@ class Simulation:
                                      fields["rho"])
         writer.write(self.t, self.step_count, fields)
         self.n_snapshots = writer.n_written
+
+
+def _carried(monitor) -> bool:
+    """Whether a run's checkpoints carry this monitor's record (``Simulation.run``)."""
+    return monitor is not None and hasattr(monitor, "state") and hasattr(monitor, "restore")

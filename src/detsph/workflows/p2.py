@@ -23,9 +23,8 @@ from ..materials import get as get_material
 from ..plots import pop_plot
 from ..reference.hugoniot import eos_functions, find_root, shock_state
 from ..reference.lagrange1d import Lagrange1D
-from ..solver.simulation import Simulation
 from .executor import Executor, Task
-from .reuse import finished_run
+from .reuse import finished_run, run_or_resume
 
 # ----------------------------------------------------------------------------- problem 2
 #: explosives of the Pop-plot study: kinetics label -> material set, CJ speed, screen speeds
@@ -115,8 +114,7 @@ def run_p2(sets: list[str], d: str, d_cj: float, progress: bool = False) -> dict
     man = finished_run(d, prob)
     if man is None:
         rec = FrontRecorder(prob.domain.dx)
-        res = Simulation(prob).run(d, progress=progress, overwrite=True, monitor=rec,
-                                   stop_when=steady_stop(d_cj, prob.domain.dx))
+        res = run_or_resume(prob, Path(d), rec, progress, steady_stop(d_cj, prob.domain.dx))
         write_front(Path(d), *rec.trajectory())
         man = res.manifest
     return man

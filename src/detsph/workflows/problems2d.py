@@ -29,9 +29,8 @@ from ..deck import load_deck
 from ..errors import DeckError, InstabilityError
 from ..io import read_manifest, read_run
 from ..plots import diameter_effect, field_map, field_pair, front_histories
-from ..solver.simulation import Simulation
 from .executor import Executor, Task
-from .reuse import finished_run
+from .reuse import finished_run, run_or_resume
 
 AXIS_BAND = 0.5  # mm: the axis fronts are taken over particles with y <= this
 #: the codes a 2D study runs (``--code``): the SPH and the 2D Lagrangian grid code
@@ -109,6 +108,14 @@ class FrontMonitor:
     def array(self) -> np.ndarray:
         return np.array(self.rows, float).reshape(-1, 4)
 
+    def state(self) -> np.ndarray:
+        """The record so far: what a checkpoint carries (``Simulation.run``)."""
+        return self.array()
+
+    def restore(self, rows: np.ndarray) -> None:
+        """Continue from the record of ``state`` (a restarted run)."""
+        self.rows = [tuple(r) for r in np.asarray(rows, float).reshape(-1, 4).tolist()]
+
 
 def _history_path(d: Path) -> Path:
     return d / "front_history.csv"
@@ -133,8 +140,7 @@ def run_variant(d: Path, prob, acceptor: int, progress: bool) -> tuple[dict, np.
     def arrived(sim) -> bool:  # the detonation has reached the far end of the acceptor
         return d2.reaction_front(sim.particles, acceptor, AXIS_BAND) >= arrival
     try:
-        man = Simulation(prob).run(d, progress=progress, overwrite=True, monitor=mon,
-                                   stop_when=arrived).manifest
+        man = run_or_resume(prob, d, mon, progress, arrived).manifest
     except InstabilityError:
         # a 2D grid run that ended early (its mesh tangled, or a zone at a free corner went
         # unsound): the run is over, and its snapshots and fronts until then are what there

@@ -6,6 +6,13 @@ same detsph version and source (``jit.source_digest``: a change to the code's ph
 defaults runs it again), and its ``deck.toml`` is the same resolved deck: every material
 written in full (``Problem.resolved_deck``), so an edit to a
 material file, or to a mixture phase it names, makes the study run again.
+
+A run of the same code and deck that stopped before its end (interrupted by a signal, or
+killed outright, so its manifest still says "running") continues from its last checkpoint
+(``run_or_resume``): a study killed two hours into a long variant loses at most the minutes
+since that checkpoint (``Simulation.run``'s ``checkpoint_every``), not the two hours.  The
+study's monitor (its front record) travels in the checkpoint, so the continued run's record
+is the same as that of a run never stopped (restarts are bit for bit).
 """
 
 from __future__ import annotations
@@ -15,15 +22,20 @@ from pathlib import Path
 
 import tomli_w
 
-from ..io import DECK_NAME, read_manifest
+from ..io import CHECKPOINT_NAME, CHECKPOINT_PREV, DECK_NAME, read_manifest
 from ..jit import source_digest
 from ..problem import Problem
+from ..solver.simulation import NotResumable, RunResult, Simulation
 from ..version import __version__
+from .executor import stderr_log
 
 REUSABLE_STATUS = ("finished", "stopped early")
 #: a 2D grid run that ended with its mesh tangled (or unstable) is over too: it would end
 #: the same way again
 TANGLED = "tangled: "
+#: a run that stopped before its end: still "running" (killed outright) or interrupted by a
+#: signal (it wrote a checkpoint as it stopped)
+UNFINISHED_STATUS = ("running", "interrupted: ")
 
 
 def code_stamp() -> dict:
@@ -56,3 +68,37 @@ def finished_run(d: Path, problem: Problem) -> dict | None:
                                           and status.startswith("unstable: "))
     ok = (status in REUSABLE_STATUS or over) and same_code(man) and same_deck(d, problem)
     return man if ok else None
+
+
+def resumable_run(d: Path, problem: Problem) -> bool:
+    """Whether d holds an unfinished run (``UNFINISHED_STATUS``) of the same code and deck
+    as ``problem`` with a checkpoint to continue from.  (A run that another process is making
+    in d right now says "running" too: a study's folders are its own.)"""
+    try:
+        man = read_manifest(d)
+    except (FileNotFoundError, OSError, ValueError):
+        return False
+    status = str(man.get("status", ""))
+    unfinished = status == UNFINISHED_STATUS[0] or status.startswith(UNFINISHED_STATUS[1])
+    return (unfinished and same_code(man) and same_deck(d, problem)
+            and any((Path(d) / n).is_file() for n in (CHECKPOINT_NAME, CHECKPOINT_PREV)))
+
+
+def run_or_resume(problem: Problem, d: Path, monitor=None, progress=False,
+                  stop_when=None) -> RunResult:
+    """``Simulation(problem).run`` into d with ``monitor`` and ``stop_when``: continued from
+    d's checkpoint where d holds an unfinished run of the same code and deck
+    (``resumable_run``) whose checkpoint carries the monitor's record, else from the start,
+    replacing what d holds."""
+    if resumable_run(d, problem):
+        try:
+            res = Simulation(problem).run(d, progress=progress, restart=True, monitor=monitor,
+                                          stop_when=stop_when)
+        except NotResumable as exc:
+            stderr_log(f"{d}: starts again from t = 0 ({exc})")
+        else:
+            stderr_log(f"{d}: continued from its checkpoint at step "
+                       f"{res.manifest['restarted_from_step']}")
+            return res
+    return Simulation(problem).run(d, progress=progress, overwrite=True, monitor=monitor,
+                                   stop_when=stop_when)
