@@ -108,8 +108,8 @@ def p2_sets(U: float, material: str, deck_sets: list[str]) -> list[str]:
 
 def run_p2(sets: list[str], d: str, d_cj: float, progress: bool = False) -> dict:
     """One Pop-plot point (a task of ``workflows.executor``): run the p2 deck with ``sets``
-    into d until the detonation is steady, or reuse a finished run of the same deck there;
-    its manifest."""
+    into d until the detonation is steady, reuse a finished run of the same deck there, or
+    continue an unfinished one from its checkpoint (``reuse.run_or_resume``); its manifest."""
     prob = load_deck("p2", sets)
     man = finished_run(d, prob)
     if man is None:

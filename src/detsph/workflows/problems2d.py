@@ -129,8 +129,9 @@ def acceptor_span(prob) -> tuple[float, float]:
 
 
 def run_variant(d: Path, prob, acceptor: int, progress: bool) -> tuple[dict, np.ndarray]:
-    """Run one variant into d (or reuse a finished run of the same deck there): its manifest
-    and front history (t, x_detonation, x_shock, burned_fraction)."""
+    """Run one variant into d (or reuse a finished run of the same deck there, or continue an
+    unfinished one from its checkpoint, ``reuse.run_or_resume``): its manifest and front
+    history (t, x_detonation, x_shock, burned_fraction)."""
     man = finished_run(d, prob)
     if man is not None and _history_path(d).is_file():
         return man, np.loadtxt(_history_path(d), delimiter=",", skiprows=1, ndmin=2)
