@@ -381,8 +381,8 @@ def _variant_failed(exc: VariantError) -> int:
         raise exc
     print(f"detsph: error: {exc}", file=sys.stderr)
     if code > 128:
-        print("detsph: run the study again to go on: its finished variants are reused",
-              file=sys.stderr)
+        print("detsph: run the study again to go on: its finished variants are reused, and a "
+              "variant stopped part-way continues from its checkpoint", file=sys.stderr)
     return code
 
 

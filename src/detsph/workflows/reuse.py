@@ -91,14 +91,12 @@ def run_or_resume(problem: Problem, d: Path, monitor=None, progress=False,
     (``resumable_run``) whose checkpoint carries the monitor's record, else from the start,
     replacing what d holds."""
     if resumable_run(d, problem):
+        stderr_log(f"{d}: an unfinished run of this deck and code: it continues from its "
+                   "checkpoint")
         try:
-            res = Simulation(problem).run(d, progress=progress, restart=True, monitor=monitor,
-                                          stop_when=stop_when)
+            return Simulation(problem).run(d, progress=progress, restart=True,
+                                           monitor=monitor, stop_when=stop_when)
         except NotResumable as exc:
             stderr_log(f"{d}: starts again from t = 0 ({exc})")
-        else:
-            stderr_log(f"{d}: continued from its checkpoint at step "
-                       f"{res.manifest['restarted_from_step']}")
-            return res
     return Simulation(problem).run(d, progress=progress, overwrite=True, monitor=monitor,
                                    stop_when=stop_when)
