@@ -22,10 +22,9 @@ from __future__ import annotations
 import argparse
 import time
 
-from detsph.workflows.verify import p2_xstar
+from p2_transverse_mode import ONE_ROW  # this folder's script: the same one-row overrides
 
-#: one row of particles across the strip, periodic in y in place of the two walls
-ONE_ROW = ("domain.rows=1", "boundary.bottom='periodic'", "boundary.top='periodic'")
+from detsph.workflows.verify import p2_xstar
 
 
 def main() -> None:

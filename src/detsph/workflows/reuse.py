@@ -33,9 +33,9 @@ REUSABLE_STATUS = ("finished", "stopped early")
 #: a 2D grid run that ended with its mesh tangled (or unstable) is over too: it would end
 #: the same way again
 TANGLED = "tangled: "
-#: a run that stopped before its end: still "running" (killed outright) or interrupted by a
-#: signal (it wrote a checkpoint as it stopped)
-UNFINISHED_STATUS = ("running", "interrupted: ")
+#: the statuses of a run that stopped before its end: still "running" (killed outright), or
+#: interrupted by a signal (it wrote a checkpoint as it stopped)
+RUNNING, INTERRUPTED = "running", "interrupted: "
 
 
 def code_stamp() -> dict:
@@ -71,7 +71,7 @@ def finished_run(d: Path, problem: Problem) -> dict | None:
 
 
 def resumable_run(d: Path, problem: Problem) -> bool:
-    """Whether d holds an unfinished run (``UNFINISHED_STATUS``) of the same code and deck
+    """Whether d holds an unfinished run (``RUNNING``, ``INTERRUPTED``) of the same code and deck
     as ``problem`` with a checkpoint to continue from.  (A run that another process is making
     in d right now says "running" too: a study's folders are its own.)"""
     try:
@@ -79,7 +79,7 @@ def resumable_run(d: Path, problem: Problem) -> bool:
     except (FileNotFoundError, OSError, ValueError):
         return False
     status = str(man.get("status", ""))
-    unfinished = status == UNFINISHED_STATUS[0] or status.startswith(UNFINISHED_STATUS[1])
+    unfinished = status == RUNNING or status.startswith(INTERRUPTED)
     return (unfinished and same_code(man) and same_deck(d, problem)
             and any((Path(d) / n).is_file() for n in (CHECKPOINT_NAME, CHECKPOINT_PREV)))
 
