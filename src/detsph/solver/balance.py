@@ -3,7 +3,9 @@
 Total energy = kinetic + internal - released chemical energy, conserved by the schemes up to
 their time-integration error (the SPH) or to round-off (the grid code's compatible update).
 The relative error is the drift of the total over max(|E0|, chemical energy released), so a
-run whose chemical release dominates is measured against what it released.
+run whose chemical release dominates is measured against what it released.  A run that starts
+with no energy at all (problem 3: everything at rest, e = 0) has neither scale until its first
+release is counted; its drift is then measured against the energy it holds, |K| + |I|.
 """
 
 from __future__ import annotations
@@ -34,5 +36,8 @@ class EnergyBalance:
 
     def error(self, kinetic: float, internal: float) -> float:
         """Relative drift of the total energy (module docstring)."""
-        scale = max(self.e_scale, self.released, 1e-300)
-        return (self.total(kinetic, internal) - self.e0) / scale
+        drift = self.total(kinetic, internal) - self.e0
+        scale = max(self.e_scale, self.released)
+        if scale == 0.0:  # nothing to measure against yet (module docstring)
+            scale = abs(kinetic) + abs(internal)
+        return drift / scale if scale > 0.0 else 0.0
