@@ -9,7 +9,8 @@ detonation and shock fronts along the symmetry axis at every step, and writes
   paper's times with the detonation (W = 1/2) and shock (p = 1 GPa) fronts drawn;
 - ``DIR/dead_zone.csv``: the dead zone at those times under each variant of its definition
   (``detonation2d.dead_zone_table``: W thresholds, ages, the threshold-free unreacted area);
-- for problem 3, ``fronts.csv``: the axis front of run 1 against run 2 at 1.5, 3, 4.5 us.
+- for problem 3 with two runs or more, ``fronts.csv``: each run's axis front at 1.5, 3 and
+  4.5 us, and each run's difference from the next finer one (run 1 - run 2, run 2 - run 3).
 Definitions of the outcomes: :mod:`detsph.analysis.detonation2d`.  The materials are the same
 sets in every problem (docs/method.md §6: one parameter set per material); nothing is
 tuned per problem.
